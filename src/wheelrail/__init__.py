@@ -1,0 +1,12 @@
+"""wheelrail: dynamic wheel-rail forces at high speed with time-domain moving Green's functions.
+
+Implements Zhang, Cheng, Sheng & Thompson, *Dynamic wheel-rail interaction at high speed based on
+time-domain moving Green's functions*: an infinite periodically supported Timoshenko rail, a
+flexible rotating wheelset, and the time stepping of the wheel-rail integral equations.
+"""
+
+from .track.params import Pad, Rail, Track
+
+__version__ = "0.1.0"
+
+__all__ = ["Pad", "Rail", "Track", "__version__"]

@@ -1,0 +1,173 @@
+"""Track parameters: rail, rail pad and the periodic track (paper Section 2.1, Table 1).
+
+Immutable, validated on construction.  The pad is a pair of spring-dashpots by default; MODEL.md
+section 1 explains why their separation is ``length/sqrt(3)`` (so the pair has the rotational
+stiffness ``k_p*b_s^2/12`` of a uniform pad of length ``b_s``), not the paper's ``b_s/sqrt(6)``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from .._validate import non_negative, positive
+
+
+@dataclass(frozen=True)
+class Rail:
+    """A Timoshenko beam (Table 1).
+
+    Parameters
+    ----------
+    density : kg/m^3
+    young : Young's modulus, Pa
+    shear : shear modulus, Pa
+    area : cross-sectional area, m^2
+    inertia : second moment of area for vertical bending, m^4
+    shear_coefficient : Timoshenko shear coefficient kappa, dimensionless
+    """
+
+    density: float = 7850.0
+    young: float = 2.1e11
+    shear: float = 0.81e11
+    area: float = 7.69e-3
+    inertia: float = 30.55e-6
+    shear_coefficient: float = 0.4
+
+    def __post_init__(self):
+        for name, unit in [
+            ("density", "kg/m^3"),
+            ("young", "Pa"),
+            ("shear", "Pa"),
+            ("area", "m^2"),
+            ("inertia", "m^4"),
+            ("shear_coefficient", ""),
+        ]:
+            object.__setattr__(self, name, positive(f"Rail.{name}", getattr(self, name), unit))
+
+    @property
+    def mass_per_length(self) -> float:
+        """rho*A, kg/m."""
+        return self.density * self.area
+
+    @property
+    def bending_stiffness(self) -> float:
+        """E*I, N m^2."""
+        return self.young * self.inertia
+
+    @property
+    def shear_stiffness(self) -> float:
+        """kappa*G*A, N."""
+        return self.shear_coefficient * self.shear * self.area
+
+    @property
+    def rotary_inertia(self) -> float:
+        """rho*I, kg m."""
+        return self.density * self.inertia
+
+    @property
+    def shear_wave_speed(self) -> float:
+        """sqrt(kappa*G/rho), m/s: the slowest wave speed of the free beam at high frequency."""
+        return math.sqrt(self.shear_coefficient * self.shear / self.density)
+
+
+@dataclass(frozen=True)
+class Pad:
+    """A rail pad (fastener) as ``springs`` spring-dashpots sharing stiffness and damping.
+
+    Parameters
+    ----------
+    stiffness : total vertical stiffness k_p, N/m
+    damping : total viscous damping c_p, N s/m
+    length : longitudinal length b_s of the pad, m
+    springs : 2 (default) for a spring pair, 1 for a single point spring at the sleeper
+    separation : distance between the two springs, m; default ``length/sqrt(3)``
+    """
+
+    stiffness: float = 5.5e7
+    damping: float = 7535.0
+    length: float = 0.25
+    springs: int = 2
+    separation: float | None = None
+
+    def __post_init__(self):
+        object.__setattr__(self, "stiffness", positive("Pad.stiffness", self.stiffness, "N/m"))
+        object.__setattr__(self, "damping", non_negative("Pad.damping", self.damping, "N s/m"))
+        object.__setattr__(self, "length", positive("Pad.length", self.length, "m"))
+        if self.springs not in (1, 2):
+            raise ValueError(f"Pad.springs must be 1 (point spring) or 2 (pair), got {self.springs!r}")
+        if self.separation is None:
+            object.__setattr__(self, "separation", self.length / math.sqrt(3.0))
+        else:
+            sep = positive("Pad.separation", self.separation, "m")
+            if sep > self.length:
+                raise ValueError(
+                    f"Pad.separation ({sep} m) must not exceed Pad.length ({self.length} m): "
+                    "both springs sit on the pad"
+                )
+            object.__setattr__(self, "separation", sep)
+
+    @property
+    def offsets(self) -> np.ndarray:
+        """Spring positions relative to the sleeper centre, m."""
+        if self.springs == 1:
+            return np.array([0.0])
+        half = 0.5 * self.separation
+        return np.array([-half, half])
+
+    def support_stiffness(self, omega):
+        """Complex stiffness of one spring, ``(k_p + i*omega*c_p)/springs`` (N/m); omega in rad/s.
+
+        ``omega`` is the fixed-frame frequency the pad sees (MODEL.md 1: viscous, not a loss factor).
+        """
+        return (self.stiffness + 1j * np.asarray(omega) * self.damping) / self.springs
+
+
+@dataclass(frozen=True)
+class Track:
+    """One rail on rail pads at spacing ``sleeper_spacing`` on a rigid base (half track).
+
+    Sleepers are at ``x = n*sleeper_spacing``; positions along the track are measured from one.
+    """
+
+    rail: Rail = field(default_factory=Rail)
+    pad: Pad = field(default_factory=Pad)
+    sleeper_spacing: float = 0.65
+
+    def __post_init__(self):
+        if not isinstance(self.rail, Rail):
+            raise ValueError(f"Track.rail must be a wheelrail.Rail, got {type(self.rail).__name__}")
+        if not isinstance(self.pad, Pad):
+            raise ValueError(f"Track.pad must be a wheelrail.Pad, got {type(self.pad).__name__}")
+        spacing = positive("Track.sleeper_spacing", self.sleeper_spacing, "m")
+        object.__setattr__(self, "sleeper_spacing", spacing)
+        if self.pad.length >= spacing:
+            raise ValueError(
+                f"Pad.length ({self.pad.length} m) must be shorter than Track.sleeper_spacing "
+                f"({spacing} m): a pad cannot be longer than the bay"
+            )
+
+    @classmethod
+    def paper(cls) -> Track:
+        """The slab track of the paper's Table 1 (half track, one rail)."""
+        return cls(rail=Rail(), pad=Pad(), sleeper_spacing=0.65)
+
+    @property
+    def spring_positions(self) -> np.ndarray:
+        """Positions of the springs of the pad at x = 0 within the bay [0, L), m."""
+        return np.mod(self.pad.offsets, self.sleeper_spacing)
+
+    def to_dict(self) -> dict:
+        """Plain-data form (for TOML and cache keys)."""
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict) -> Track:
+        """Inverse of :meth:`to_dict`."""
+        return cls(
+            rail=Rail(**data.get("rail", {})),
+            pad=Pad(**data.get("pad", {})),
+            sleeper_spacing=data.get("sleeper_spacing", 0.65),
+        )
