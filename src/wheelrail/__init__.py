@@ -6,7 +6,16 @@ flexible rotating wheelset, and the time stepping of the wheel-rail integral equ
 """
 
 from .track.params import Pad, Rail, Track
+from .wheelset import Wheelset, wheelset_greens_functions, wheelset_receptance
 
 __version__ = "0.1.0"
 
-__all__ = ["Pad", "Rail", "Track", "__version__"]
+__all__ = [
+    "Pad",
+    "Rail",
+    "Track",
+    "Wheelset",
+    "__version__",
+    "wheelset_greens_functions",
+    "wheelset_receptance",
+]

@@ -1,0 +1,179 @@
+"""Public wheelset API: rigid, table-of-modes and measured wheelsets; receptances and GFs."""
+
+import numpy as np
+import pytest
+
+import wheelrail as wr
+from wheelrail.wheelset import Wheelset, wheelset_greens_functions, wheelset_receptance
+from wheelrail.wheelset.measured import read_csv, read_frf, read_uff, write_csv, write_uff
+from wheelrail.wheelset.modal import ModeTable
+
+MASS, RADIUS = 1105.2, 0.43
+CONTACT = [(119.0, 1e-3, 0.5), (899.5, 1e-3, 30.0), (2154.0, 1e-3, 400.0)]
+AXLE = [(119.0, 1e-3, 0.9), (351.5, 1e-3, 2.0)]
+
+
+def test_top_level_names():
+    assert wr.Wheelset is Wheelset
+    assert wr.wheelset_receptance is wheelset_receptance
+    assert wr.wheelset_greens_functions is wheelset_greens_functions
+
+
+def test_rigid_limit():
+    ws = Wheelset.rigid(mass=MASS, radius=RADIUS)
+    assert (ws.mass, ws.radius, ws.half_mass) == (MASS, RADIUS, MASS / 2)
+    f = np.array([10.0, 100.0, 3000.0])
+    expected = -1 / (MASS / 2 * (2 * np.pi * f) ** 2)
+    for load in ("contact", "axle"):
+        np.testing.assert_allclose(wheelset_receptance(ws, f, 100.0, load=load), expected)
+    gf = wheelset_greens_functions(ws, 100.0)
+    t = np.linspace(-0.01, 0.1, 12)
+    np.testing.assert_allclose(gf.contact(t), np.maximum(t, 0) / (MASS / 2))
+    np.testing.assert_allclose(gf.axle(t), np.maximum(t, 0) / (MASS / 2))
+    assert len(gf.modes) == 0 and gf.half_mass == MASS / 2
+    assert ws.natural_frequencies() == []
+    assert len(wheelset_greens_functions(ws, 0.0, source="ema").modes) == 0
+
+
+def test_from_modes_round_trip():
+    ws = Wheelset.from_modes(MASS, RADIUS, contact_modes=CONTACT, axle_modes=AXLE)
+    again = Wheelset.from_dict(ws.to_dict())
+    assert again.contact_modes.rows() == CONTACT and again.axle_modes.rows() == AXLE
+    assert Wheelset.from_dict(Wheelset.rigid().to_dict()).kind == "rigid"
+    f = np.linspace(20, 4000, 50)
+    rigid = -1 / (MASS / 2 * (2 * np.pi * f) ** 2)
+    np.testing.assert_allclose(
+        wheelset_receptance(ws, f, 0.0), rigid + ModeTable.from_rows(CONTACT).receptance(f)
+    )
+    np.testing.assert_allclose(
+        wheelset_receptance(ws, f, 0.0, load="axle"),
+        rigid + ModeTable.from_rows(AXLE).receptance(f),
+    )
+    gf = wheelset_greens_functions(ws, 0.0)
+    assert gf.modes.rows() == CONTACT and gf.axle_modes.rows() == AXLE
+    assert ws.natural_frequencies(f_max_hz=1000.0) == [(None, 119.0), (None, 899.5)]
+    assert len(wheelset_greens_functions(ws, 0.0, f_max_hz=1000.0).modes) == 2
+
+
+def test_ema_route_recovers_table():
+    ws = Wheelset.from_modes(MASS, RADIUS, contact_modes=CONTACT, axle_modes=AXLE)
+    gf = wheelset_greens_functions(ws, 0.0, source="ema")
+    for got, want in ((gf.modes, CONTACT), (gf.axle_modes, AXLE)):
+        np.testing.assert_allclose(np.array(got.rows()), np.array(want), rtol=1e-3)
+
+
+@pytest.mark.parametrize(
+    "call, field",
+    [
+        (lambda: Wheelset.rigid(mass=0.0), "mass"),
+        (lambda: Wheelset.rigid(radius=-0.43), "radius"),
+        (lambda: Wheelset.from_modes(MASS, RADIUS, [(100.0, 1.5, 1.0)]), "contact_modes.*zeta"),
+        (lambda: Wheelset.from_modes(MASS, RADIUS, [(-1.0, 1e-3, 1.0)]), "contact_modes.*f_hz"),
+        (lambda: Wheelset.from_modes(MASS, RADIUS, (), [(1.0, 1e-3, np.inf)]), "axle_modes.*A"),
+        (lambda: Wheelset.from_modes(MASS, RADIUS, [(1.0, 1e-3)]), "triples"),
+        (lambda: wheelset_receptance(Wheelset.rigid(), 10.0, -1.0), "speed"),
+        (lambda: wheelset_receptance(Wheelset.rigid(), 10.0, 0.0, load="box"), "load"),
+        (lambda: wheelset_greens_functions(Wheelset.rigid(), 0.0, source="fft"), "source"),
+        (lambda: Wheelset.from_dict({"kind": "wooden"}), "kind"),
+    ],
+)
+def test_bad_input_names_the_field(call, field):
+    with pytest.raises(ValueError, match=field):
+        call()
+
+
+def test_wheelset_is_immutable():
+    ws = Wheelset.rigid()
+    with pytest.raises(AttributeError):
+        ws.fixed_mass = 1.0
+
+
+# ---- measured FRFs ---------------------------------------------------------------------------
+def measured_receptance(freq):
+    """A 'measured' total receptance: rigid body + three modes, as a lab FRF would contain."""
+    table = ModeTable.from_rows(CONTACT)
+    return -1 / (MASS / 2 * (2 * np.pi * freq) ** 2) + table.receptance(freq)
+
+
+@pytest.fixture
+def grid():
+    return np.arange(20.0, 3000.0, 0.5)
+
+
+@pytest.mark.parametrize("suffix", [".csv", ".uff"])
+def test_measured_round_trip_and_identification(tmp_path, grid, suffix):
+    path = tmp_path / f"frf{suffix}"
+    (write_csv if suffix == ".csv" else write_uff)(path, grid, measured_receptance(grid))
+    frf = read_frf(path)
+    np.testing.assert_allclose(frf.freq_hz, grid, rtol=1e-6)
+    np.testing.assert_allclose(frf.values, measured_receptance(grid), rtol=1e-9)
+    ws = Wheelset.from_measured(path, MASS, RADIUS, axle_path=path, f_max_hz=2500.0)
+    want = np.array(CONTACT)
+    for table in (ws.contact_modes, ws.axle_modes):
+        got = np.array(table.rows())
+        assert got.shape == want.shape
+        np.testing.assert_allclose(got[:, 0], want[:, 0], rtol=1e-5)
+        np.testing.assert_allclose(got[:, 1], want[:, 1], rtol=0.01)
+        np.testing.assert_allclose(got[:, 2], want[:, 2], rtol=0.01)
+    assert ws.mass == MASS and ws.kind == "modes"
+
+
+def test_uff_mobility_is_converted(tmp_path, grid):
+    import pyuff
+
+    mobility = 1j * 2 * np.pi * grid * measured_receptance(grid)
+    ds = pyuff.prepare_58(
+        binary=0, func_type=4, rsp_node=1, rsp_dir=3, ref_node=1, ref_dir=3, x=grid,
+        data=mobility, abscissa_spec_data_type=18, ordinate_spec_data_type=11,
+        orddenom_spec_data_type=13,
+    )  # fmt: skip
+    pyuff.UFF(str(tmp_path / "m.uff")).write_sets(ds, mode="overwrite")
+    np.testing.assert_allclose(
+        read_uff(tmp_path / "m.uff").values, measured_receptance(grid), rtol=1e-9
+    )
+
+
+def _write(tmp_path, text, name="bad.csv"):
+    p = tmp_path / name
+    p.write_text(text)
+    return p
+
+
+def _rows(freqs, re=1e-9, im=-1e-10):
+    return "".join(f"{f},{re},{im}\n" for f in freqs)
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("freq,real,imag\n" + _rows(range(20, 40)), "header"),
+        ("f_hz,re,im\n" + "".join(f"{f},1e-9\n" for f in range(20, 40)), "2 columns"),
+        ("f_hz,re,im\n" + _rows(range(20, 40)) + "41,abc,1\n", "not numeric"),
+        (_rows(range(20, 40)) + "41,nan,0\n", "NaN"),
+        (_rows([*range(20, 30), 29, *range(30, 40)]), "duplicate frequency 29"),
+        (_rows([*range(20, 30), 25, *range(31, 40)]), "not increasing"),
+        (_rows(range(20, 25)), "only 5 points"),
+        (_rows(range(0, 30)), "> 0 Hz"),
+        ("", "empty"),
+    ],
+)
+def test_bad_csv(tmp_path, text, message):
+    with pytest.raises(ValueError, match=message):
+        read_csv(_write(tmp_path, text))
+
+
+def test_headerless_csv_and_band_coverage(tmp_path, grid):
+    p = _write(tmp_path, _rows(np.arange(20.0, 100.0, 1.0)), "ok.txt")
+    frf = read_frf(p)
+    assert frf.freq_hz.size == 80 and frf.source == "ok.txt"
+    with pytest.raises(ValueError, match="does not include the requested band"):
+        frf.band(10.0, 99.0)
+    with pytest.raises(ValueError, match="does not include the requested band"):
+        Wheelset.from_measured(p, MASS, RADIUS, f_max_hz=4000.0)
+    with pytest.raises(ValueError, match="unknown FRF file type"):
+        read_frf(tmp_path / "x.mat")
+
+
+def test_bad_uff(tmp_path):
+    with pytest.raises(ValueError, match="no dataset 58"):
+        read_uff(_write(tmp_path, "this is not a universal file\n", "x.uff"))

@@ -1,0 +1,85 @@
+"""EMA identification of (f_s, zeta_s, A_s) from a driving-point receptance (Section 2.2.1)."""
+
+import numpy as np
+import pytest
+
+from wheelrail.wheelset.ema import (
+    identify_modes,
+    identify_poles,
+    paper_frequency_grid,
+    reconstruction_error,
+)
+from wheelrail.wheelset.modal import ModeTable
+
+# Close, lightly damped pairs as in Table 2 at 400 km/h (the split pairs), plus a 5 Hz pair
+# whose half-power bands are 0.2 Hz wide on a 0.5 Hz grid.
+F = np.array([92.0, 146.0, 340.0, 369.0, 895.5, 905.0, 1492.0, 1497.0, 2107.0, 2201.0, 3401.0])
+Z = np.array([1.19, 0.81, 1.02, 0.95, 1.0, 0.99, 1.01, 0.99, 1.03, 0.96, 1.04]) * 1e-3
+A = (
+    np.array([0.2, 0.1, 0.3, 0.2, 1.0, 0.5, 0.7, 0.4, 3.0, 2.0, 5.0])
+    * 1e-9
+    * (2 * np.pi * F) ** 2
+)
+
+
+@pytest.fixture(scope="module")
+def synthetic():
+    table = ModeTable(F, Z, A)
+    grid = paper_frequency_grid()
+    return table, grid, table.receptance(grid)
+
+
+def test_paper_grid():
+    g = paper_frequency_grid()
+    assert g[0] == 10.0 and g[-1] == 4000.0
+    assert np.allclose(np.diff(g[g < 2000]), 0.5) and np.allclose(np.diff(g[g >= 2000]), 1.0)
+    assert g.size == 3980 + 2001
+
+
+@pytest.mark.parametrize("participation", ["eq5", "lstsq"])
+def test_identifies_close_lightly_damped_modes(synthetic, participation):
+    table, grid, q2 = synthetic
+    modes, poles = identify_modes(grid, q2, participation=participation)
+    assert len(modes) == F.size
+    assert np.max(np.abs(modes.f_hz / F - 1)) < 0.005 * 0.01  # far inside the 0.5 % target
+    assert np.max(np.abs(modes.zeta / Z - 1)) < 0.02
+    assert np.max(np.abs(modes.A / A - 1)) < 0.02
+    err = reconstruction_error(modes, grid, q2)
+    assert err.rms < 0.01 and err.max_over_peak < 0.01, err
+    assert len(poles.bands) == poles.band_error.size
+
+
+def test_noisy_receptance(synthetic):
+    """With 0.3 % complex noise (relative to |Q|) frequencies stay exact, damping within 5 %."""
+    table, grid, q2 = synthetic
+    rng = np.random.default_rng(3)
+    noisy = q2 * (1 + 0.003 * (rng.standard_normal(q2.size) + 1j * rng.standard_normal(q2.size)))
+    modes, _ = identify_modes(grid, noisy, participation="lstsq")
+    found = np.array([np.min(np.abs(modes.f_hz - f)) for f in F])
+    assert np.all(found < 0.001 * F)
+    near = np.array([np.argmin(np.abs(modes.f_hz - f)) for f in F])
+    assert len(modes) == F.size
+    assert np.max(np.abs(modes.zeta[near] / Z - 1)) < 0.05
+
+
+def test_exact_evaluator_for_eq5(synthetic):
+    table, grid, q2 = synthetic
+    modes, _ = identify_modes(grid, q2, exact=table.receptance)
+    assert np.max(np.abs(modes.A / A - 1)) < 0.02
+
+
+def test_bad_inputs(synthetic):
+    _, grid, q2 = synthetic
+    with pytest.raises(ValueError, match="increasing"):
+        identify_poles(grid[::-1], q2[::-1])
+    with pytest.raises(ValueError, match="length"):
+        identify_poles(grid, q2[:-1])
+    with pytest.raises(ValueError, match="no resonance"):
+        identify_poles(grid, -1.0 / grid**2 + 0j)
+    with pytest.raises(ValueError, match="participation"):
+        identify_modes(grid, q2, participation="eq6")
+    # A grid that is neither uniform nor nested cannot be fed to LSCF.
+    rng = np.random.default_rng(0)
+    ragged = np.sort(rng.uniform(10, 4000, 4000))
+    with pytest.raises(ValueError, match="uniformly spaced"):
+        identify_poles(ragged, ModeTable(F, Z, A).receptance(ragged))
