@@ -177,3 +177,64 @@ def test_headerless_csv_and_band_coverage(tmp_path, grid):
 def test_bad_uff(tmp_path):
     with pytest.raises(ValueError, match="no dataset 58"):
         read_uff(_write(tmp_path, "this is not a universal file\n", "x.uff"))
+
+
+# ---- the flexible code path, with a stand-in for FlexibleWheelset ----------------------------
+class StandInFlexible:
+    """Duck-typed FlexibleWheelset: two modes that split with speed like Table 2's first pair.
+
+    Its receptance is a pole-residue sum with slightly complex residues (as gyroscopic coupling
+    gives), so Eq. (2), which forces real A_s, is only an approximation of it, as for the paper.
+    """
+
+    mass, radius = MASS, RADIUS
+    half_mass = MASS / 2
+
+    def _poles(self, speed):
+        split = 0.12 * speed  # Hz per m/s: 27 Hz at 200 km/h as in Table 2
+        f = np.array([119.0 - split, 119.0 + split, 899.5])
+        z = np.array([1.0 + 0.0017 * speed, 1.0 - 0.0017 * speed, 1.0]) * 1e-3
+        a = np.array([0.5, 0.5, 30.0]) * (1 if speed == 0 else np.array([1.0, 0.9, 1.0]))
+        return f, z, a
+
+    def natural_frequencies(self, speed=0.0, f_max_hz=4000.0):
+        return [(1, 119.0), (1, 899.5)] if speed == 0 else [(1, 119.0 - 0.12 * speed)]
+
+    def receptance(self, freq_hz, speed, load="contact"):
+        f, z, a = self._poles(speed)
+        w = 2 * np.pi * np.asarray(freq_hz, dtype=float)[..., None]
+        ws = 2 * np.pi * f
+        lam = -z * ws + 1j * ws * np.sqrt(1 - z**2)
+        r = -1j * a / (2 * lam.imag) * (1 + 0.02j)
+        scale = 1.0 if load == "contact" else 0.5
+        q2 = scale * np.sum(r / (1j * w - lam) + np.conj(r) / (1j * w - np.conj(lam)), axis=-1)
+        return -1 / (self.half_mass * w[..., 0] ** 2) + q2
+
+    def modal_parameters(self, speed, load="contact", f_max_hz=4000.0):
+        f, z, a = self._poles(speed)
+        return f, z, a * (1.0 if load == "contact" else 0.5)
+
+
+def test_flexible_path_with_stand_in():
+    ws = Wheelset.flexible(StandInFlexible())
+    assert ws.kind == "flexible" and ws.mass == MASS and ws.half_mass == MASS / 2
+    assert ws.natural_frequencies() == [(1, 119.0), (1, 899.5)]
+    speed = 400 / 3.6
+    f = np.array([50.0, 119.0])
+    np.testing.assert_allclose(
+        wheelset_receptance(ws, f, speed), StandInFlexible().receptance(f, speed)
+    )
+    model = wheelset_greens_functions(ws, speed, source="model")
+    ema = wheelset_greens_functions(ws, speed, source="ema")
+    f_true, z_true, _ = StandInFlexible()._poles(speed)
+    np.testing.assert_allclose(ema.modes.f_hz, f_true, rtol=1e-6)
+    np.testing.assert_allclose(ema.modes.zeta, z_true, rtol=0.01)
+    np.testing.assert_allclose(ema.axle_modes.f_hz, f_true, rtol=1e-6)
+    # The EMA table (Eq. 5 with the model's exact Im Q2) and the model's own table give Green's
+    # functions that agree to within the complex-residue approximation (2 %).
+    t = np.linspace(0, 0.05, 801)
+    g_model, g_ema = model.contact(t) - t / ws.half_mass, ema.contact(t) - t / ws.half_mass
+    assert np.max(np.abs(g_model - g_ema)) < 0.03 * np.max(np.abs(g_model))
+    with pytest.raises(ValueError, match="custom flexible"):
+        ws.to_dict()
+    assert Wheelset.paper().to_dict() == {"kind": "paper"}

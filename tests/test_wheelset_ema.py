@@ -15,11 +15,7 @@ from wheelrail.wheelset.modal import ModeTable
 # whose half-power bands are 0.2 Hz wide on a 0.5 Hz grid.
 F = np.array([92.0, 146.0, 340.0, 369.0, 895.5, 905.0, 1492.0, 1497.0, 2107.0, 2201.0, 3401.0])
 Z = np.array([1.19, 0.81, 1.02, 0.95, 1.0, 0.99, 1.01, 0.99, 1.03, 0.96, 1.04]) * 1e-3
-A = (
-    np.array([0.2, 0.1, 0.3, 0.2, 1.0, 0.5, 0.7, 0.4, 3.0, 2.0, 5.0])
-    * 1e-9
-    * (2 * np.pi * F) ** 2
-)
+A = np.array([0.2, 0.1, 0.3, 0.2, 1.0, 0.5, 0.7, 0.4, 3.0, 2.0, 5.0]) * 1e-9 * (2 * np.pi * F) ** 2
 
 
 @pytest.fixture(scope="module")
@@ -54,12 +50,34 @@ def test_noisy_receptance(synthetic):
     table, grid, q2 = synthetic
     rng = np.random.default_rng(3)
     noisy = q2 * (1 + 0.003 * (rng.standard_normal(q2.size) + 1j * rng.standard_normal(q2.size)))
-    modes, _ = identify_modes(grid, noisy, participation="lstsq")
+    modes, _ = identify_modes(grid, noisy, participation="lstsq", indicator="magnitude")
     found = np.array([np.min(np.abs(modes.f_hz - f)) for f in F])
     assert np.all(found < 0.001 * F)
     near = np.array([np.argmin(np.abs(modes.f_hz - f)) for f in F])
     assert len(modes) == F.size
     assert np.max(np.abs(modes.zeta[near] / Z - 1)) < 0.05
+
+
+def test_table2_resonances_on_a_large_background():
+    """Table 2 at 400 km/h with A growing like f^3: the 92 Hz mode is barely a bump in |Q_2|
+    (prominence 0.35 in ln|Q_2|) but stands out in the slope indicator."""
+    f = np.array(
+        [92, 146, 340, 369, 895.5, 905, 1492, 1515, 2107, 2201, 2434, 2596, 2727, 2922, 3292,
+         3401, 3692, 3752, 3844.0]
+    )  # fmt: skip
+    z = np.array(
+        [0.119, 0.081, 0.102, 0.095, 0.100, 0.099, 0.101, 0.099, 0.103, 0.096, 0.105, 0.096,
+         0.103, 0.097, 0.101, 0.104, 0.096, 0.102, 0.099]
+    ) / 100  # fmt: skip
+    table = ModeTable(f, z, 1e-9 * (2 * np.pi * f) ** 2 * (f / 1000))
+    grid = paper_frequency_grid()
+    modes, _ = identify_modes(grid, table.receptance(grid))
+    assert len(modes) == f.size
+    assert np.max(np.abs(modes.f_hz / f - 1)) < 1e-4
+    assert np.max(np.abs(modes.zeta / z - 1)) < 0.02
+    assert reconstruction_error(modes, grid, table.receptance(grid)).rms < 0.01
+    with pytest.raises(ValueError, match="indicator"):
+        identify_poles(grid, table.receptance(grid), indicator="phase")
 
 
 def test_exact_evaluator_for_eq5(synthetic):

@@ -63,9 +63,7 @@ def test_eq2_partial_fractions_and_symmetry(table):
     ws, z = 2 * np.pi * F, Z
     wd = ws * np.sqrt(1 - z**2)
     # Second line of Eq. (2): the same sum written with its two poles.
-    pf = np.sum(
-        A / (2 * wd) * (1 / (w - 1j * z * ws + wd) - 1 / (w - 1j * z * ws - wd)), axis=1
-    )
+    pf = np.sum(A / (2 * wd) * (1 / (w - 1j * z * ws + wd) - 1 / (w - 1j * z * ws - wd)), axis=1)
     np.testing.assert_allclose(q, pf, rtol=1e-9)
     np.testing.assert_allclose(table.receptance(-f), np.conj(q), rtol=1e-12)
     # exp(+i w t): a lightly damped resonance has Im Q < 0 at its peak for A > 0.

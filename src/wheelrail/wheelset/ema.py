@@ -4,7 +4,8 @@ The paper identifies the resonance frequencies and damping ratios of the elastic
 a commercial tool (PolyMAX) and then the participation factors from Eq. (5).  This module does the
 same with open tools, band by band:
 
-1. peaks of ``|Q_2|`` are grouped into frequency bands (close peaks share a band);
+1. peaks of ``|dQ_2/df|`` (or of ``|Q_2|`` for noisy data) are grouped into frequency bands
+   (close peaks share a band);
 2. in each band sdypy-EMA's LSCF estimator gives poles for increasing model order, and
    ``select_closest_poles`` picks the stable pole nearest to each peak;
 3. LSCF alone gets lightly damped modes (``zeta ~ 0.001``, peaks narrower than the 0.5 Hz grid)
@@ -83,6 +84,7 @@ def identify_poles(
     freq_hz,
     q2,
     *,
+    indicator: str = "slope",
     prominence: float = 0.5,
     band_margin: float = 0.04,
     min_margin_hz: float = 8.0,
@@ -98,8 +100,15 @@ def identify_poles(
         works on uniform grids, so a band spanning both spacings is fitted on the coarser one.
     q2 : array_like
         Complex elastic receptance (rigid part removed), m/N, ``exp(+i omega t)`` convention.
+    indicator : {"slope", "magnitude"}
+        What locates the resonances.  ``"slope"``: peaks of ``|dQ_2/df|``, which rise by about
+        ``1/zeta^2`` above the background at every resonance, so even a mode riding on the
+        quasi-static compliance of much larger modes stands out; right for computed
+        (noise-free) receptances.  ``"magnitude"``: peaks of ``|Q_2|``, which differencing does
+        not make noisier; use it for measured data.
     prominence : float
-        Minimum prominence of a peak of ``ln|Q_2|`` to count as a resonance (0.5: a factor 1.65).
+        Minimum prominence of a peak of the log of the indicator to count as a resonance
+        (0.5: a factor 1.65).
     band_margin : float
         Half-width of the band around a peak, as a fraction of its frequency.
     min_margin_hz : float
@@ -112,10 +121,17 @@ def identify_poles(
     PoleEstimate
     """
     freq, q2 = _check_frf(freq_hz, q2)
-    peaks, _ = find_peaks(np.log(np.abs(q2)), prominence=prominence)
+    if indicator == "slope":
+        f_ind = 0.5 * (freq[1:] + freq[:-1])
+        ind = np.abs(np.diff(q2) / np.diff(freq))
+    elif indicator == "magnitude":
+        f_ind, ind = freq, np.abs(q2)
+    else:
+        raise ValueError(f"indicator must be 'slope' or 'magnitude', got {indicator!r}")
+    peaks, _ = find_peaks(np.log(ind), prominence=prominence)
     if peaks.size == 0:
         raise ValueError("no resonance peak found in the receptance; lower `prominence`?")
-    fp = freq[peaks]
+    fp = f_ind[peaks]
     margin = np.maximum(band_margin * fp, min_margin_hz)
     # Peaks whose bands overlap are fitted together, so a split pair is one band.
     clusters = [[0]]

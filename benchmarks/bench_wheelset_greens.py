@@ -1,0 +1,91 @@
+"""Benchmark: EMA identification and wheelset Green's function evaluation (Eqs. 2-5).
+
+Work sizes follow the paper: the receptance on its grid (0.5 Hz to 2 kHz, 1 Hz to 4 kHz from
+10 Hz), the Green's function over a 2 s record at the paper's time step 6.25e-5 s.  By default
+the receptance is synthetic (Table 2's 400 km/h resonances, Eq. 2), so this times the EMA alone;
+``--fe`` uses the flexible FE wheelset at 400 km/h instead (its receptance time is printed
+separately).
+
+    python benchmarks/bench_wheelset_greens.py [--fe] [--repeat N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+from wheelrail.wheelset import Wheelset, wheelset_greens_functions, wheelset_receptance
+from wheelrail.wheelset.ema import identify_modes, paper_frequency_grid, reconstruction_error
+from wheelrail.wheelset.modal import ModeTable, WheelsetGreensFunctions, rigid_receptance
+
+# Table 2, 400 km/h: resonance frequency (Hz) and damping ratio (%).
+TABLE2_400 = [
+    (92, 0.119), (146, 0.081), (340, 0.102), (369, 0.095), (895.5, 0.100), (905, 0.099),
+    (1492, 0.101), (1515, 0.099), (2107, 0.103), (2201, 0.096), (2434, 0.105), (2596, 0.096),
+    (2727, 0.103), (2922, 0.097), (3292, 0.101), (3401, 0.104), (3692, 0.096), (3752, 0.102),
+    (3844, 0.099),
+]  # fmt: skip
+
+
+def timed(fn, repeat):
+    best = np.inf
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - t0)
+    return out, best
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--fe", action="store_true", help="use the FE wheelset at 400 km/h")
+    parser.add_argument("--repeat", type=int, default=3)
+    args = parser.parse_args()
+
+    grid = paper_frequency_grid()
+    speed = 400 / 3.6
+    if args.fe:
+        ws = Wheelset.paper()
+        half = ws.half_mass
+        q, t_rec = timed(lambda: wheelset_receptance(ws, grid, speed), 1)
+        q2 = q - rigid_receptance(half, grid)
+        print(f"FE receptance at 400 km/h: {grid.size} frequencies in {t_rec:.2f} s")
+    else:
+        f, z = np.array(TABLE2_400, dtype=float).T
+        # Static compliance 1e-9 m/N per mode, rising with frequency like wheel modes do.
+        table = ModeTable(f, z / 100, 1e-9 * (2 * np.pi * f) ** 2 * (f / 1000.0))
+        q2 = table.receptance(grid)
+        print(f"synthetic receptance: Table 2 at 400 km/h, {len(table)} modes")
+
+    (modes, poles), t_ema = timed(lambda: identify_modes(grid, q2), args.repeat)
+    err = reconstruction_error(modes, grid, q2)
+    print(
+        f"EMA (LSCF + refinement, Eq. 5): {grid.size} frequencies, {len(poles.bands)} bands, "
+        f"{len(modes)} modes: {t_ema * 1e3:.0f} ms"
+    )
+    print(f"  reconstruction error: rms {err.rms:.2e}, max/peak {err.max_over_peak:.2e}")
+    if not args.fe:
+        k = [np.argmin(np.abs(modes.f_hz - fi)) for fi in f]
+        print(
+            f"  max error: f {np.max(np.abs(modes.f_hz[k] / f - 1)):.1e}, "
+            f"zeta {np.max(np.abs(modes.zeta[k] / (z / 100) - 1)):.1e} (relative)"
+        )
+
+    dt, duration = 6.25e-5, 2.0
+    t = np.arange(0.0, duration, dt)
+    gf = WheelsetGreensFunctions(552.6, modes, modes)
+    _, t_g = timed(lambda: gf.contact(t), args.repeat)
+    _, t_g2 = timed(lambda: gf.contact(t, 2), args.repeat)
+    print(
+        f"G^W(t), Eq. (4): {t.size} samples x {len(modes)} modes: {t_g * 1e3:.0f} ms; "
+        f"double integral: {t_g2 * 1e3:.0f} ms"
+    )
+    if args.fe:
+        _, t_full = timed(lambda: wheelset_greens_functions(ws, speed, source="ema"), 1)
+        print(f"wheelset_greens_functions(paper, 400 km/h, source='ema'): {t_full:.2f} s")
+
+
+if __name__ == "__main__":
+    main()
