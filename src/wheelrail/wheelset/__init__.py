@@ -9,15 +9,17 @@ the EMA identification in :mod:`.ema`, measured-FRF input in :mod:`.measured`.
 from .ema import PoleEstimate, ReconstructionError, identify_modes, identify_poles
 from .measured import MeasuredReceptance, read_frf
 from .modal import ModeTable, WheelsetGreensFunctions
-from .model import Wheelset, wheelset_greens_functions, wheelset_receptance
+from .model import EmaFit, Wheelset, ema_fit, wheelset_greens_functions, wheelset_receptance
 
 __all__ = [
+    "EmaFit",
     "MeasuredReceptance",
     "ModeTable",
     "PoleEstimate",
     "ReconstructionError",
     "Wheelset",
     "WheelsetGreensFunctions",
+    "ema_fit",
     "identify_modes",
     "identify_poles",
     "read_frf",

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from .._validate import non_negative, positive
-from .ema import identify_modes, paper_frequency_grid
+from .ema import PoleEstimate, identify_modes, paper_frequency_grid
 from .measured import read_frf
 from .modal import ModeTable, WheelsetGreensFunctions, rigid_receptance
 
@@ -318,17 +318,55 @@ def _model_modes(ws: Wheelset, speed: float, load: str, f_max_hz: float) -> Mode
     return ModeTable(table.f_hz[keep], table.zeta[keep], table.A[keep])
 
 
-def _ema_modes(ws: Wheelset, speed: float, load: str, f_max_hz: float) -> ModeTable:
-    if ws.kind == "rigid" or (ws.kind == "modes" and len(ws._table(load)) == 0):
-        return _NO_MODES
-    freq = paper_frequency_grid(10.0, f_max_hz)
+@dataclass(frozen=True, eq=False)
+class EmaFit:
+    """The paper's identification route for one receptance (what Fig. 8 shows).
+
+    Attributes
+    ----------
+    modes : ModeTable
+        Identified ``(f_s, zeta_s, A_s)``; ``A_s`` from Eq. (5).
+    poles : PoleEstimate
+        Band-by-band details of the identification.
+    freq_hz : ndarray
+        The paper's grid the receptance was computed on, Hz.
+    q2 : ndarray
+        Elastic receptance on that grid (rigid part ``-1/(m_w omega^2)`` removed), m/N.
+    """
+
+    modes: ModeTable
+    poles: PoleEstimate
+    freq_hz: np.ndarray
+    q2: np.ndarray
+
+
+def ema_fit(
+    ws: Wheelset, speed: float = 0.0, *, load: str = "contact", f_max_hz: float = 4000.0
+) -> EmaFit:
+    """Identify the modes of ``Q^W`` (or ``Q^O``) by EMA, as the paper does (Section 3.4).
+
+    The receptance is computed on the paper's grid (0.5 Hz to 2 kHz, 1 Hz to ``f_max_hz``,
+    from 10 Hz), its rigid part removed, resonances and damping identified band by band
+    (:func:`~wheelrail.wheelset.ema.identify_poles`) and the participation factors found from
+    Eq. (5) with ``Im Q_2`` evaluated by the model exactly at each resonance.
+    """
+    speed = non_negative("speed", speed, "m/s")
+    load = _check_load(load)
+    freq = paper_frequency_grid(10.0, positive("f_max_hz", f_max_hz, "Hz"))
     half = ws.half_mass
 
     def elastic(f):
         return wheelset_receptance(ws, f, speed, load=load) - rigid_receptance(half, f)
 
-    table, _ = identify_modes(freq, elastic(freq), participation="eq5", exact=elastic)
-    return table
+    q2 = elastic(freq)
+    table, poles = identify_modes(freq, q2, participation="eq5", exact=elastic)
+    return EmaFit(table, poles, freq, q2)
+
+
+def _ema_modes(ws: Wheelset, speed: float, load: str, f_max_hz: float) -> ModeTable:
+    if ws.kind == "rigid" or (ws.kind == "modes" and len(ws._table(load)) == 0):
+        return _NO_MODES
+    return ema_fit(ws, speed, load=load, f_max_hz=f_max_hz).modes
 
 
 def _check_load(load: str) -> str:
