@@ -141,19 +141,28 @@ def identify_poles(
             clusters[-1].append(i)
         else:
             clusters.append([i])
-    f_all, z_all, im_all, bands, errs = [], [], [], [], []
+    bands, data, fits = [], [], []
     for cl in clusters:
         lo = max(fp[cl[0]] - margin[cl[0]], freq[0])
         hi = min(fp[cl[-1]] + margin[cl[-1]], freq[-1])
         f_b, q_b = _uniform_band(freq, q2, lo, hi)
         guesses = _lscf_guess(f_b, q_b, fp[cl], lscf_order)
-        f_s, z_s, im_s, err = _refine(f_b, q_b, *guesses)
-        f_all.append(f_s)
-        z_all.append(z_s)
-        im_all.append(im_s)
         bands.append((float(f_b[0]), float(f_b[-1])))
-        errs.append(err)
-    f_all, z_all, im_all = (np.concatenate(a) for a in (f_all, z_all, im_all))
+        data.append((f_b, q_b))
+        fits.append(_refine(f_b, q_b, *guesses, _NONE, _NONE))
+    # Second pass: the residual terms stand in for out-of-band modes only roughly when one sits
+    # just outside the band, so refit each band with the neighbours' poles (from the first pass)
+    # included, their residues free and their poles fixed.
+    f_first = np.concatenate([fit[0] for fit in fits])
+    z_first = np.concatenate([fit[1] for fit in fits])
+    owner = np.concatenate([np.full(fit[0].size, k) for k, fit in enumerate(fits)])
+    for k, ((lo, hi), (f_b, q_b)) in enumerate(zip(bands, data, strict=True)):
+        width = hi - lo
+        near = (owner != k) & (f_first > lo - width) & (f_first < hi + width)
+        if near.any():
+            fits[k] = _refine(f_b, q_b, fits[k][0], fits[k][1], f_first[near], z_first[near])
+    f_all, z_all, im_all = (np.concatenate([fit[i] for fit in fits]) for i in range(3))
+    errs = [fit[3] for fit in fits]
     order = np.argsort(f_all)
     return PoleEstimate(
         f_all[order], z_all[order], im_all[order], tuple(bands), np.asarray(errs, dtype=float)
@@ -210,6 +219,9 @@ def reconstruction_error(modes: ModeTable, freq_hz, q2) -> ReconstructionError:
         real_rms=float(np.linalg.norm(diff.real) / np.linalg.norm(q2.real)),
         imag_rms=float(np.linalg.norm(diff.imag) / np.linalg.norm(q2.imag)),
     )
+
+
+_NONE = np.empty(0)
 
 
 def _check_frf(freq_hz, q2):
@@ -290,8 +302,11 @@ def _basis(omega, f_hz, zeta):
     return np.vstack([cols.real, cols.imag])
 
 
-def _refine(f_band, q_band, f0, z0):
-    """Least-squares refinement of the poles (variable projection); returns f, zeta, Im Q2, err."""
+def _refine(f_band, q_band, f0, z0, f_fixed, z_fixed):
+    """Least-squares refinement of the poles (variable projection); returns f, zeta, Im Q2, err.
+
+    ``f_fixed, z_fixed`` are poles of neighbouring bands kept fixed (their residues are fitted).
+    """
     omega = 2 * np.pi * f_band
     rhs = np.concatenate([q_band.real, q_band.imag])
     scale = np.linalg.norm(rhs)
@@ -303,7 +318,7 @@ def _refine(f_band, q_band, f0, z0):
 
     def solve(x):
         f, z = unpack(x)
-        design = _basis(omega, f, z)
+        design = _basis(omega, np.concatenate([f, f_fixed]), np.concatenate([z, z_fixed]))
         norms = np.linalg.norm(design, axis=0)
         coef = np.linalg.lstsq(design / norms, rhs, rcond=None)[0] / norms
         return design, coef
@@ -316,7 +331,9 @@ def _refine(f_band, q_band, f0, z0):
     sol = least_squares(residual, x0, method="lm", xtol=1e-12, ftol=1e-14)
     f, z = unpack(sol.x)
     design, coef = solve(sol.x)
-    band_fit = _basis(2 * np.pi * f, f, z) @ coef
+    band_fit = (
+        _basis(2 * np.pi * f, np.concatenate([f, f_fixed]), np.concatenate([z, z_fixed])) @ coef
+    )
     im_at_resonance = band_fit[f.size :]
     err = float(np.linalg.norm(design @ coef - rhs) / scale)
     return f, z, im_at_resonance, err

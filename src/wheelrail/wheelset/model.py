@@ -227,8 +227,12 @@ class Wheelset:
 
     @property
     def half_mass(self) -> float:
-        """``m_w``: half the wheelset mass, the rigid-body mass per wheel in Eqs. (2)-(6), kg."""
-        return 0.5 * self.mass
+        """``m_w``: half the wheelset mass, the rigid-body mass per wheel in Eqs. (2)-(6), kg.
+
+        For the FE wheelset this is the model's own value (the mass of its mesh), so that
+        removing ``-1/(m_w omega^2)`` from its receptance leaves no rigid-body remainder.
+        """
+        return float(self.model.half_mass) if self.kind == "flexible" else 0.5 * self.mass
 
     def natural_frequencies(self, speed: float = 0.0, f_max_hz: float = 4000.0) -> list:
         """Resonances below ``f_max_hz`` as ``(order m, f_hz)`` pairs.
