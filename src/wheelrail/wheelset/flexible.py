@@ -1,0 +1,365 @@
+"""Flexible rotating wheelset built from the 2.5-D FE model (paper Sections 2.2, 3.1, 3.2, 3.4).
+
+:class:`FlexibleWheelset` chains the geometry (:mod:`.geometry`), the gmsh mesh (:mod:`.mesh`), the
+axisymmetric Fourier elements (:mod:`.fe`) and the per-order modal reduction with rotation
+(:mod:`.rotating`). The built model -- mesh and reduced matrices of every order -- is cached on
+disk (:func:`wheelrail.cache.cached_arrays`) keyed by every input it depends on; rotation speed
+and loss factor are applied afterwards, so one cached model serves all speeds.
+
+It provides the receptances ``Q^W`` (load at the contact point) and ``Q^O`` (load at the axle box)
+of Fig. 5, the non-rotating natural frequencies and rotating resonances of Table 2, and the modal
+parameters ``(f_s, zeta_s, A_s)`` of the elastic part of a receptance in the form of Eq. (2),
+``Q_2(Omega) = sum_s A_s/(Omega_s^2 + 2i*zeta_s*Omega_s*Omega - Omega^2)``, taken directly from the
+poles and residues of the reduced model: a pole ``p`` (fixed frame, ``Re p > 0``) with residue
+``c`` gives ``Omega_s = |p|``, ``zeta_s = Im(p)/|p|`` and ``A_s = -2*Re(p)*Re(c)`` (the Eq. (2)
+term has residue ``-A_s/(2*Omega_d)`` at ``p``; the small imaginary part of ``c`` that a rotating,
+hysteretically damped wheelset has cannot be represented by a real ``A_s`` and is dropped, which
+is the approximation the paper also makes).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field
+from functools import cached_property
+
+import numpy as np
+
+from .. import _validate as v
+from ..cache import cached_arrays
+from .fe import AxisymmetricFE
+from .geometry import WheelsetGeometry
+from .mesh import Mesh, mesh_wheelset
+from .rotating import PoleSet, direct_receptance, order_poles, receptance_from_poles, reduce_order
+
+#: bump when the cached model changes meaning
+_SCHEMA = 1
+#: required quadratic elements per shortest wavelength (shear waves in the axle, bending waves in
+#: the web) at the highest requested frequency; the mesh convergence test shows that 6 keeps the
+#: natural frequencies below 4 kHz within 0.5 %
+ELEMENTS_PER_WAVELENGTH = 6.0
+_ARRAYS = ("lam", "S", "Mp", "Ksig", "fc", "fo", "ec", "spin")
+
+
+@dataclass(frozen=True)
+class FlexibleWheelset:
+    """A flexible rotating wheelset of revolution (immutable).
+
+    Parameters
+    ----------
+    geometry : WheelsetGeometry
+        Shape of the wheelset (default: the CRH-type wheelset tuned to the paper).
+    mesh_size : float
+        Element edge length in the axle (m); the wheel uses ``min(mesh_size, thinnest/2)``.
+    orders : int
+        Circumferential orders ``-orders..orders`` (paper: 10).
+    young : float
+        Young's modulus (Pa).
+    poisson : float
+        Poisson's ratio.
+    density : float
+        Mass density (kg/m^3).
+    loss_factor : float
+        Material loss factor ``eta``, applied in the body frame with the sign of ``omega_b``.
+    f_cut_hz : float
+        Non-rotating modes up to this frequency (Hz) form each order's basis; keep it at least
+        twice the highest frequency of interest.
+    stress_stiffening : bool
+        Include the centrifugal stress stiffening ``K_sigma``.
+    """
+
+    geometry: WheelsetGeometry = field(default_factory=WheelsetGeometry)
+    mesh_size: float = 0.02
+    orders: int = 10
+    young: float = 2.1e11
+    poisson: float = 0.3
+    density: float = 7850.0
+    loss_factor: float = 0.002
+    f_cut_hz: float = 10000.0
+    stress_stiffening: bool = True
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.geometry, WheelsetGeometry):
+            raise ValueError("geometry must be a WheelsetGeometry")
+        v.positive("mesh_size", self.mesh_size, "m")
+        if not isinstance(self.orders, int | np.integer) or self.orders < 1:
+            raise ValueError(f"orders must be an integer >= 1, got {self.orders!r}")
+        v.positive("young", self.young, "Pa")
+        if not 0.0 < float(self.poisson) < 0.5:
+            raise ValueError(f"poisson must lie in (0, 0.5), got {self.poisson!r}")
+        v.positive("density", self.density, "kg/m^3")
+        v.non_negative("loss_factor", self.loss_factor)
+        v.positive("f_cut_hz", self.f_cut_hz, "Hz")
+        object.__setattr__(self, "_poles", {})
+
+    @classmethod
+    def paper(cls) -> FlexibleWheelset:
+        """The paper's wheelset (Section 3.1): default CRH-type geometry, M = 10, eta = 0.002."""
+        return cls()
+
+    # ------------------------------------------------------------ the built model
+    def _inputs(self) -> dict:
+        return {
+            "schema": _SCHEMA,
+            "geometry": asdict(self.geometry),
+            "mesh_size": float(self.mesh_size),
+            "orders": int(self.orders),
+            "young": float(self.young),
+            "poisson": float(self.poisson),
+            "density": float(self.density),
+            "f_cut_hz": float(self.f_cut_hz),
+        }
+
+    @cached_property
+    def _model(self) -> dict[str, np.ndarray]:
+        return cached_arrays("wheelset-fe", self._inputs(), self._build)
+
+    def _build(self) -> dict[str, np.ndarray]:
+        mesh = mesh_wheelset(self.geometry, self.mesh_size)
+        fe = self._fe(mesh)
+        out = {
+            "nodes": mesh.nodes,
+            "elements": mesh.elements,
+            "special_nodes": np.array([mesh.contact_node, mesh.journal_node]),
+        }
+        for m in range(self.orders + 1):
+            red = reduce_order(fe, m, self.f_cut_hz)
+            for name in _ARRAYS:
+                out[f"m{m}_{name}"] = red[name]
+            if m == 1:
+                out["rigid"] = np.array([red["rigid_c"], red["rigid_o"]])
+        return out
+
+    def _fe(self, mesh: Mesh) -> AxisymmetricFE:
+        return AxisymmetricFE(mesh, self.young, self.poisson, self.density)
+
+    @property
+    def mesh(self) -> Mesh:
+        """The FE mesh of the half cross-section."""
+        d = self._model
+        c, j = (int(x) for x in d["special_nodes"])
+        return Mesh(nodes=d["nodes"], elements=d["elements"], contact_node=c, journal_node=j)
+
+    def fe_model(self) -> AxisymmetricFE:
+        """The full (unreduced) FE model on :attr:`mesh`, for validation."""
+        return self._fe(self.mesh)
+
+    def _order(self, m: int) -> dict[str, np.ndarray]:
+        return {name: self._model[f"m{m}_{name}"] for name in _ARRAYS}
+
+    # ------------------------------------------------------------ simple properties
+    @cached_property
+    def mass(self) -> float:
+        """Total mass of the wheelset (kg), exact from the geometry."""
+        return self.geometry.mass_properties(self.density)["mass"]
+
+    @property
+    def half_mass(self) -> float:
+        """Half the wheelset mass, ``m_w`` of the paper (kg)."""
+        return 0.5 * self.mass
+
+    @property
+    def radius(self) -> float:
+        """Rolling radius R (m)."""
+        return self.geometry.rolling_radius
+
+    def rotation_speed(self, speed: float) -> float:
+        """Spin ``Omega_y = c/R`` (rad/s) at train speed ``speed`` (m/s, >= 0)."""
+        return v.non_negative("speed", speed, "m/s") / self.radius
+
+    # ------------------------------------------------------------ checks
+    def _check_range(self, f_max_hz: float) -> None:
+        f_max = v.positive("f_max_hz", f_max_hz, "Hz")
+        if self.f_cut_hz < 2 * f_max:
+            raise ValueError(
+                f"f_cut_hz={self.f_cut_hz} is below twice the highest frequency {f_max} Hz; "
+                f"raise f_cut_hz to at least {2 * f_max:.0f}"
+            )
+        E, nu, rho = self.young, self.poisson, self.density
+        c_shear = math.sqrt(E / (2 * (1 + nu)) / rho)
+        h_axle = self.mesh_size
+        h_wheel = min(h_axle, 0.5 * self.geometry.thinnest_section())
+        t = self.geometry.web_thickness
+        D = E * t**3 / (12 * (1 - nu**2))
+        lam_bend = 2 * math.pi / (rho * t * (2 * math.pi * f_max) ** 2 / D) ** 0.25
+        lam_shear = c_shear / f_max
+        for name, lam, h in (("shear", lam_shear, h_axle), ("web bending", lam_bend, h_wheel)):
+            if lam < ELEMENTS_PER_WAVELENGTH * h:
+                raise ValueError(
+                    f"mesh_size={self.mesh_size} m is too coarse for {f_max:.0f} Hz: the {name} "
+                    f"wavelength {lam:.3f} m needs elements of at most "
+                    f"{lam / ELEMENTS_PER_WAVELENGTH:.4f} m; reduce mesh_size or f_max"
+                )
+        lowest = math.sqrt(self._order(self.orders)["lam"][0]) / (2 * math.pi)
+        if lowest < f_max:
+            raise ValueError(
+                f"orders={self.orders} does not converge up to {f_max:.0f} Hz: order "
+                f"{self.orders} still has a mode at {lowest:.0f} Hz; increase orders until the "
+                "highest order has no mode below the highest frequency"
+            )
+
+    # ------------------------------------------------------------ poles
+    def pole_sets(self, speed: float) -> list[PoleSet]:
+        """Poles and residues of every order and damping branch at train speed ``speed`` (m/s)."""
+        omega = self.rotation_speed(speed)
+        key = float(omega)
+        if key not in self._poles:
+            sets = []
+            for m in range(self.orders + 1):
+                sets += order_poles(
+                    self._order(m), m, omega, self.loss_factor, self.stress_stiffening
+                )
+            self._poles[key] = sets
+        return self._poles[key]
+
+    def _resonances(self, speed: float, load: str | None, f_max_hz: float) -> list[tuple]:
+        """Physical fixed-frame poles with ``0 < Re p <= 2*pi*f_max``: ``(order, p, residue)``."""
+        omega = self.rotation_speed(speed)
+        out = []
+        for ps in self.pole_sets(speed):
+            if omega == 0.0 and ps.order < 0:
+                continue  # at rest +-m are degenerate: count the pair once, residues doubled
+            twice = 2.0 if omega == 0.0 and ps.order > 0 else 1.0
+            p = ps.poles - ps.order * omega
+            keep = ps.physical() & (p.real > 0) & (p.real <= 2 * np.pi * f_max_hz)
+            for j in np.flatnonzero(keep):
+                c = twice * ps.residues[load][j] if load else 0.0
+                out.append((ps.order, p[j], c))
+        out.sort(key=lambda x: x[1].real)
+        return out
+
+    # ------------------------------------------------------------ public results
+    def natural_frequencies(self, speed: float = 0.0, f_max_hz: float = 4000.0) -> list:
+        """Natural frequencies (speed 0) or fixed-frame rotating resonances (speed > 0).
+
+        Parameters
+        ----------
+        speed : float
+            Train speed (m/s); 0 for the wheelset at rest.
+        f_max_hz : float
+            Highest frequency listed (Hz).
+
+        Returns
+        -------
+        list of (int, float)
+            ``(m, f_hz)`` sorted by frequency, rigid modes excluded. At rest ``m >= 0`` (the
+            orders ``+-m`` are degenerate); in rotation ``m`` is the signed order whose body-frame
+            resonance appears at ``f_hz`` in the fixed frame.
+        """
+        self._check_range(f_max_hz)
+        return [(int(m), float(abs(p)) / (2 * np.pi)) for m, p, _ in
+                self._resonances(speed, None, f_max_hz)]
+
+    def receptance(self, freq_hz, speed: float = 0.0, load: str = "contact") -> np.ndarray:
+        """Vertical receptance at the space-fixed contact point (m/N, positive downwards).
+
+        Parameters
+        ----------
+        freq_hz : array_like
+            Frequencies (Hz), non-zero; negative values give ``conj(Q(|f|))``.
+        speed : float
+            Train speed (m/s), >= 0.
+        load : {"contact", "axle"}
+            Unit force at each contact point (``Q^W``) or at each axle box (``Q^O``).
+
+        Returns
+        -------
+        ndarray of complex
+        """
+        f = v.finite_array("freq_hz", freq_hz, "Hz")
+        if np.any(f == 0.0):
+            raise ValueError("freq_hz must not contain 0 (the rigid-body receptance is infinite)")
+        self._check_load(load)
+        self._check_range(float(np.max(np.abs(f))))
+        Q = receptance_from_poles(
+            self.pole_sets(speed), self._rigid, self.rotation_speed(speed), f.ravel(), load
+        )
+        return Q.reshape(f.shape)
+
+    @property
+    def _rigid(self) -> dict[str, float]:
+        r = self._model["rigid"]
+        return {"contact": float(r[0]), "axle": float(r[1])}
+
+    def direct_receptance(self, freq_hz, speed: float = 0.0, load: str = "contact") -> np.ndarray:
+        """The same receptance by direct sparse solves of the full FE system (slow; validation)."""
+        self._check_load(load)
+        return direct_receptance(
+            self.fe_model(), freq_hz, self.rotation_speed(speed), self.orders, load,
+            self.loss_factor, self.stress_stiffening,
+        )
+
+    def modal_parameters(
+        self, speed: float = 0.0, load: str = "contact", f_max_hz: float = 4000.0
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Eq. (2) parameters of the elastic part of ``Q^W`` or ``Q^O`` from the reduced model.
+
+        Parameters
+        ----------
+        speed : float
+            Train speed (m/s), >= 0.
+        load : {"contact", "axle"}
+            Which receptance.
+        f_max_hz : float
+            Resonances up to this frequency (Hz).
+
+        Returns
+        -------
+        f_hz, zeta, A : ndarray
+            Resonance frequencies ``Omega_s/2pi`` (Hz), damping ratios and participation factors
+            (1/kg, i.e. m/N rad^2/s^2), sorted by frequency.
+        """
+        self._check_load(load)
+        self._check_range(f_max_hz)
+        res = self._resonances(speed, load, f_max_hz)
+        p = np.array([x[1] for x in res])
+        c = np.array([x[2] for x in res])
+        return np.abs(p) / (2 * np.pi), p.imag / np.abs(p), -2 * p.real * c.real
+
+    def resonance_pairs(self, speed: float, f_max_hz: float = 4000.0) -> list[dict]:
+        """Table 2: each non-rotating mode and the two fixed-frame resonances it splits into.
+
+        The n-th non-rotating mode of order ``|m|`` is paired with the n-th body-frame resonance
+        of the orders ``+m`` and ``-m`` (resonances of one order do not cross at these speeds).
+
+        Returns
+        -------
+        list of dict
+            ``m``, ``f0_hz``, ``zeta0``, ``A0`` (contact participation at rest), ``f_lower_hz``,
+            ``zeta_lower``, ``f_upper_hz``, ``zeta_upper`` (equal for ``m = 0``), sorted by
+            ``f0_hz``.
+        """
+        self._check_range(f_max_hz)
+        rest = {ps.order: ps for ps in self.pole_sets(0.0) if ps.branch == 1}
+        spin = {ps.order: ps for ps in self.pole_sets(speed) if ps.branch == 1}
+        omega = self.rotation_speed(speed)
+
+        def ordered(ps: PoleSet, shift: float) -> tuple[np.ndarray, np.ndarray]:
+            keep = ps.physical()
+            lam, c = ps.poles[keep], ps.residues["contact"][keep]
+            i = np.argsort(lam.real)
+            return lam[i] - shift, c[i]
+
+        out = []
+        for m in range(self.orders + 1):
+            p0, c0 = ordered(rest[m], 0.0)
+            a0 = -2 * p0.real * c0.real * (2.0 if m > 0 else 1.0)
+            lo, _ = ordered(spin[m], m * omega)
+            hi, _ = ordered(spin[-m], -m * omega) if m > 0 else (lo, None)
+            for n in np.flatnonzero(p0.real <= 2 * np.pi * f_max_hz):
+                pair = sorted((lo[n], hi[n]), key=lambda z: z.real)
+                out.append({
+                    "m": m, "f0_hz": abs(p0[n]) / (2 * np.pi), "zeta0": p0[n].imag / abs(p0[n]),
+                    "A0": float(a0[n]),
+                    "f_lower_hz": abs(pair[0]) / (2 * np.pi),
+                    "zeta_lower": pair[0].imag / abs(pair[0]),
+                    "f_upper_hz": abs(pair[1]) / (2 * np.pi),
+                    "zeta_upper": pair[1].imag / abs(pair[1]),
+                })
+        out.sort(key=lambda d: d["f0_hz"])
+        return out
+
+    @staticmethod
+    def _check_load(load: str) -> None:
+        if load not in ("contact", "axle"):
+            raise ValueError(f"load must be 'contact' or 'axle', got {load!r}")
