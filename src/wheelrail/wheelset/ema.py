@@ -86,8 +86,9 @@ def identify_poles(
     *,
     indicator: str = "slope",
     prominence: float = 0.5,
-    band_margin: float = 0.04,
+    band_margin: float = 0.03,
     min_margin_hz: float = 8.0,
+    max_peaks: int = 3,
     lscf_order: int = 24,
 ) -> PoleEstimate:
     """Identify resonance frequencies and damping ratios from an elastic receptance.
@@ -113,6 +114,8 @@ def identify_poles(
         Half-width of the band around a peak, as a fraction of its frequency.
     min_margin_hz : float
         Lower bound of that half-width, Hz.
+    max_peaks : int
+        Most peaks fitted together in one band.
     lscf_order : int
         Highest LSCF polynomial order (sdypy ``pol_order_high``) per band.
 
@@ -133,23 +136,29 @@ def identify_poles(
         raise ValueError("no resonance peak found in the receptance; lower `prominence`?")
     fp = f_ind[peaks]
     margin = np.maximum(band_margin * fp, min_margin_hz)
-    # Peaks whose bands overlap are fitted together, so a split pair is one band.
+    # Peaks closer than their margin are fitted together (a split pair is one band), at most
+    # `max_peaks` to a band so that each nonlinear fit stays small and well started.
     clusters = [[0]]
     for i in range(1, fp.size):
         j = clusters[-1][-1]
-        if fp[i] - margin[i] < fp[j] + margin[j]:
+        if fp[i] - fp[j] < max(margin[i], margin[j]) and len(clusters[-1]) < max_peaks:
             clusters[-1].append(i)
         else:
             clusters.append([i])
     bands, data, fits = [], [], []
-    for cl in clusters:
-        lo = max(fp[cl[0]] - margin[cl[0]], freq[0])
-        hi = min(fp[cl[-1]] + margin[cl[-1]], freq[-1])
-        f_b, q_b = _uniform_band(freq, q2, lo, hi)
+    for k, cl in enumerate(clusters):
+        # A band reaches at most half-way to the next cluster's peak: it holds its own peaks.
+        lo = fp[cl[0]] - margin[cl[0]]
+        hi = fp[cl[-1]] + margin[cl[-1]]
+        if k > 0:
+            lo = max(lo, 0.5 * (fp[cl[0]] + fp[clusters[k - 1][-1]]))
+        if k + 1 < len(clusters):
+            hi = min(hi, 0.5 * (fp[cl[-1]] + fp[clusters[k + 1][0]]))
+        f_b, q_b = _uniform_band(freq, q2, max(lo, freq[0]), min(hi, freq[-1]))
         guesses = _lscf_guess(f_b, q_b, fp[cl], lscf_order)
         bands.append((float(f_b[0]), float(f_b[-1])))
         data.append((f_b, q_b))
-        fits.append(_refine(f_b, q_b, *guesses, _NONE, _NONE))
+        fits.append(_keep_in_band(_refine(f_b, q_b, *guesses, _NONE, _NONE), bands[-1]))
     # Second pass: the residual terms stand in for out-of-band modes only roughly when one sits
     # just outside the band, so refit each band with the neighbours' poles (from the first pass)
     # included, their residues free and their poles fixed.
@@ -159,8 +168,9 @@ def identify_poles(
     for k, ((lo, hi), (f_b, q_b)) in enumerate(zip(bands, data, strict=True)):
         width = hi - lo
         near = (owner != k) & (f_first > lo - width) & (f_first < hi + width)
-        if near.any():
-            fits[k] = _refine(f_b, q_b, fits[k][0], fits[k][1], f_first[near], z_first[near])
+        if near.any() and fits[k][0].size:
+            refit = _refine(f_b, q_b, fits[k][0], fits[k][1], f_first[near], z_first[near])
+            fits[k] = _keep_in_band(refit, bands[k])
     f_all, z_all, im_all = (np.concatenate([fit[i] for fit in fits]) for i in range(3))
     errs = [fit[3] for fit in fits]
     order = np.argsort(f_all)
@@ -222,6 +232,8 @@ def reconstruction_error(modes: ModeTable, freq_hz, q2) -> ReconstructionError:
 
 
 _NONE = np.empty(0)
+#: Damping ratio above which an identified pole is not taken for a wheelset resonance.
+_ZETA_MAX = 0.05
 
 
 def _check_frf(freq_hz, q2):
@@ -277,10 +289,21 @@ def _lscf_guess(f_band, q_band, peaks_hz, order):
     # A peak without a stable pole nearby comes back as 0 Hz; fall back to the peak itself with a
     # half-power damping of one grid step, which the refinement then corrects.
     df = f_band[1] - f_band[0]
-    bad = ~((np.abs(f0 - peaks_hz) < 0.05 * peaks_hz) & (z0 > 0) & (z0 < 0.2))
+    bad = ~((np.abs(f0 - peaks_hz) < 0.05 * peaks_hz) & (z0 > 0) & (z0 < _ZETA_MAX))
     f0 = np.where(bad, peaks_hz, f0)
     z0 = np.where(bad, np.maximum(df / (2 * peaks_hz), 1e-4), z0)
     return f0, z0
+
+
+def _keep_in_band(fit, band):
+    """Drop refined poles that left their band or became implausibly damped.
+
+    Such a pole is fitting something other than the resonance it was started on (a neighbour
+    already fitted elsewhere, or the background); keeping it would duplicate a mode.
+    """
+    f, z, im, err = fit
+    ok = (f >= band[0]) & (f <= band[1]) & (z > 0) & (z < _ZETA_MAX)
+    return f[ok], z[ok], im[ok], err
 
 
 def _basis(omega, f_hz, zeta):
@@ -314,7 +337,9 @@ def _refine(f_band, q_band, f0, z0, f_fixed, z_fixed):
     def unpack(x):
         n = f0.size
         # Frequencies move in units of the initial half-power bandwidth, damping in log steps.
-        return f0 * (1 + x[:n] * z0), z0 * np.exp(x[n:])
+        # Clipped so that a fit wandering off (to be rejected afterwards) stays finite.
+        f = f0 * np.maximum(1 + x[:n] * z0, 0.5)
+        return f, np.clip(z0 * np.exp(x[n:]), 1e-7, 0.5)
 
     def solve(x):
         f, z = unpack(x)
