@@ -34,10 +34,11 @@ from .rotating import PoleSet, direct_receptance, order_poles, receptance_from_p
 
 #: bump when the cached model changes meaning
 _SCHEMA = 1
-#: required quadratic elements per shortest wavelength (shear waves in the axle, bending waves in
-#: the web) at the highest requested frequency; the mesh convergence test shows that 6 keeps the
-#: natural frequencies below 4 kHz within 0.5 %
-ELEMENTS_PER_WAVELENGTH = 6.0
+#: required elements per shortest wavelength (shear waves in the axle, bending waves in the web) at
+#: the highest requested frequency. Calibrated by the mesh convergence study (tests): with 24 the
+#: natural frequencies below 4 kHz are within 0.5 % of a mesh twice as fine (the re-entrant corners
+#: of the wheel, not the wavelength, limit the convergence, hence the large number)
+ELEMENTS_PER_WAVELENGTH = 24.0
 _ARRAYS = ("lam", "S", "Mp", "Ksig", "fc", "fo", "ec", "spin")
 
 
@@ -50,7 +51,7 @@ class FlexibleWheelset:
     geometry : WheelsetGeometry
         Shape of the wheelset (default: the CRH-type wheelset tuned to the paper).
     mesh_size : float
-        Element edge length in the axle (m); the wheel uses ``min(mesh_size, thinnest/2)``.
+        Element edge length in the axle (m); the wheel uses ``min(mesh_size, thinnest)/2``.
     orders : int
         Circumferential orders ``-orders..orders`` (paper: 10).
     young : float
@@ -178,7 +179,7 @@ class FlexibleWheelset:
         E, nu, rho = self.young, self.poisson, self.density
         c_shear = math.sqrt(E / (2 * (1 + nu)) / rho)
         h_axle = self.mesh_size
-        h_wheel = min(h_axle, 0.5 * self.geometry.thinnest_section())
+        h_wheel = 0.5 * min(h_axle, self.geometry.thinnest_section())
         t = self.geometry.web_thickness
         D = E * t**3 / (12 * (1 - nu**2))
         lam_bend = 2 * math.pi / (rho * t * (2 * math.pi * f_max) ** 2 / D) ** 0.25

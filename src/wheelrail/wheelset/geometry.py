@@ -125,11 +125,11 @@ class WheelsetGeometry:
     seat_radius: float = 0.11
     body_radius: float = 0.10
     collar_radius: float = 0.085
-    journal_start_y: float = 0.91
+    journal_start_y: float = 0.89
     journal_radius: float = 0.065
     journal_load_y: float = 1.0
-    axle_end_y: float = 1.09
-    bore_radius: float = 0.04
+    axle_end_y: float = 1.15
+    bore_radius: float = 0.0415
     brake_disc_y: tuple[float, ...] = ()
     brake_disc_hub_radius: float = 0.13
     brake_disc_hub_width: float = 0.12

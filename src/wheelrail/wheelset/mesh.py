@@ -3,8 +3,9 @@
 The polygons of :meth:`WheelsetGeometry.outline` are fused into one conforming 2-D domain in the
 ``(r, y)`` half plane and meshed with 6-node triangles (straight-sided, midside nodes at edge
 midpoints). The axle is meshed at the requested size; the wheel and brake discs, whose thin web
-carries the bending waves that are shortest at high frequency, at ``min(size, thinnest/2)`` so the
-web has at least two quadratic elements through its thickness. The contact point and the journal
+carries the bending waves that are shortest at high frequency and whose re-entrant corners (web to
+rim and hub) slow the convergence, at ``min(size, thinnest)/2``, so the web has at least two
+quadratic elements through its thickness. The contact point and the journal
 load point are vertices of the outline, hence mesh nodes.
 """
 
@@ -50,7 +51,7 @@ def mesh_wheelset(geometry: WheelsetGeometry, size: float) -> Mesh:
     geometry : WheelsetGeometry
         The wheelset.
     size : float
-        Target element edge length in the axle (m); the wheel uses ``min(size, thinnest/2)``.
+        Target element edge length in the axle (m); the wheel uses ``min(size, thinnest)/2``.
 
     Returns
     -------
@@ -60,7 +61,7 @@ def mesh_wheelset(geometry: WheelsetGeometry, size: float) -> Mesh:
 
     if not size > 0.0:
         raise ValueError(f"mesh size must be positive (m), got {size!r}")
-    wheel_size = min(size, 0.5 * geometry.thinnest_section())
+    wheel_size = 0.5 * min(size, geometry.thinnest_section())
     gmsh.initialize(readConfigFiles=False)
     try:
         gmsh.option.setNumber("General.Terminal", 0)

@@ -39,7 +39,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
@@ -190,22 +189,34 @@ def order_poles(red: dict, m: int, omega: float, eta: float, stress_stiffening: 
     base = omega**2 * ((red["Ksig"] if stress_stiffening else 0.0) - red["Mp"])
     if m == 0:
         base = base + 4 * omega**2 * np.outer(red["spin"], red["spin"])
+    Ks = np.diag(lam * (1 + 1j * eta)) + base
+    C = np.block([[np.zeros((k, k)), np.eye(k)], [Ks / _SCALE**2, 2 * omega * red["S"] / _SCALE]])
+    mu, Psi = np.linalg.eig(C)
+    Psi_inv = np.linalg.solve(Psi, np.eye(2 * k))
+    left = red["ec"] @ Psi[:k]
+    lam_p = mu * _SCALE
+    res_p = {
+        "contact": -left * (Psi_inv[:, k:] @ red["fc"]) / _SCALE,
+        "axle": -left * (Psi_inv[:, k:] @ red["fo"]) / _SCALE,
+    }
+    # The other three sets follow from this one: the branch omega_b < 0 has K*(1 - i*eta), i.e.
+    # P_-(w) = conj(P_+(conj w)) (conjugate poles and residues); order -m has -S, i.e.
+    # P_-m(w) = P_m(-w) (negated poles and residues).
     out = []
     for sign in ((1,) if m == 0 else (1, -1)):
-        B = sign * 2 * omega * red["S"]
         for branch in (1, -1):
-            Ks = np.diag(lam * (1 + 1j * eta * branch)) + base
-            C = np.block(
-                [[np.zeros((k, k)), np.eye(k)], [Ks / _SCALE**2, B / _SCALE]]
-            ).astype(complex)
-            mu, Psi = sla.eig(C)
-            Psi_inv = np.linalg.solve(Psi, np.eye(2 * k))
-            left = red["ec"] @ Psi[:k]
-            res = {
-                "contact": -left * (Psi_inv[:, k:] @ red["fc"]) / _SCALE,
-                "axle": -left * (Psi_inv[:, k:] @ red["fo"]) / _SCALE,
-            }
-            out.append(PoleSet(order=sign * m, branch=branch, poles=mu * _SCALE, residues=res))
+            def tr(z, sign=sign, branch=branch):
+                z = z if branch == 1 else np.conj(z)
+                return z if sign == 1 else -z
+
+            out.append(
+                PoleSet(
+                    order=sign * m,
+                    branch=branch,
+                    poles=tr(lam_p),
+                    residues={key: tr(val) for key, val in res_p.items()},
+                )
+            )
     return out
 
 
