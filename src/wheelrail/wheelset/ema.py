@@ -269,13 +269,20 @@ def _lscf_guess(f_band, q_band, peaks_hz, order):
     """Initial ``(f, zeta)`` per peak from sdypy-EMA's LSCF and its stable-pole selection."""
     from sdypy import EMA
 
+    # LSCF maps [0, f_top] onto the unit circle; a narrow band high up would cover a tiny arc
+    # and make its normal equations singular.  Shifting the frequency axis down (exact for a
+    # pole-residue model: iw - lambda = iw' - (lambda - i w_shift)) makes the band fill two
+    # thirds of the circle; the poles are shifted back below.
+    width = f_band[-1] - f_band[0]
+    shift = max(0.0, f_band[0] - 0.5 * width)
+    f_fit = f_band - shift
     # Enough data per unknown: LSCF with 2*order poles needs several points per coefficient.
     order = int(max(4, min(order, f_band.size // 6)))
     model = EMA.Model(
         frf=q_band,
-        freq=f_band,
-        lower=float(f_band[0]),
-        upper=float(f_band[-1]),
+        freq=f_fit,
+        lower=float(f_fit[0]),
+        upper=float(f_fit[-1]),
         pol_order_high=order,
         frf_form="receptance",
     )
@@ -283,9 +290,14 @@ def _lscf_guess(f_band, q_band, peaks_hz, order):
     with warnings.catch_warnings(), contextlib.redirect_stderr(io.StringIO()):
         warnings.simplefilter("ignore")
         model.get_poles(method="lscf", show_progress=False)
-        model.select_closest_poles(list(peaks_hz), f_window=max(4, int(np.ptp(f_band) / 4)))
-    f0 = np.asarray(model.nat_freq, dtype=float)
-    z0 = np.asarray(model.nat_xi, dtype=float)
+        model.select_closest_poles(list(peaks_hz - shift), f_window=max(4, int(width / 4)))
+    w_s = 2 * np.pi * np.asarray(model.nat_freq, dtype=float)
+    z_s = np.asarray(model.nat_xi, dtype=float)
+    # Undo the shift: the decay rate is unchanged, the damped frequency moves by the shift.
+    decay = z_s * w_s
+    w_d = w_s * np.sqrt(np.clip(1 - z_s**2, 0.0, 1.0)) + 2 * np.pi * shift
+    w0 = np.hypot(decay, w_d)
+    f0, z0 = w0 / (2 * np.pi), decay / w0
     # A peak without a stable pole nearby comes back as 0 Hz; fall back to the peak itself with a
     # half-power damping of one grid step, which the refinement then corrects.
     df = f_band[1] - f_band[0]
