@@ -260,12 +260,19 @@ class WheelsetGreensFunctions:
         ``(f_so, zeta_so, B_s)`` of ``Q^O`` (load at the axle box, response at the contact point).
     speed : float
         Train speed the tables belong to, m/s (0: not rotating).
+    contact_residual, axle_residual : float
+        Quasi-static compliance (m/N) of modes above the modal band, which Eq. (2) leaves out.
+        It is an instantaneous term ``U delta(t)`` of the Green's function, *not* included in
+        :meth:`contact` / :meth:`axle` (the paper drops it); a time stepper may add ``U F(t)``
+        to the wheel displacement, like a spring in series with the contact.
     """
 
     half_mass: float
     modes: ModeTable
     axle_modes: ModeTable
     speed: float = 0.0
+    contact_residual: float = 0.0
+    axle_residual: float = 0.0
 
     def __post_init__(self):
         object.__setattr__(self, "half_mass", positive("half_mass", self.half_mass, "kg"))
@@ -282,9 +289,11 @@ class WheelsetGreensFunctions:
         return greens_function(self.half_mass, self.axle_modes, t, order)
 
     def contact_receptance(self, freq_hz) -> np.ndarray:
-        """The receptance these modes represent, ``-1/(m_w Omega^2) + Q_2^W``, m/N."""
-        return rigid_receptance(self.half_mass, freq_hz) + self.modes.receptance(freq_hz)
+        """The receptance represented: ``-1/(m_w Omega^2) + Q_2^W + contact_residual``, m/N."""
+        q = rigid_receptance(self.half_mass, freq_hz) + self.modes.receptance(freq_hz)
+        return q + self.contact_residual
 
     def axle_receptance(self, freq_hz) -> np.ndarray:
-        """The axle-box receptance these modes represent, ``-1/(m_w Omega^2) + Q_2^O``, m/N."""
-        return rigid_receptance(self.half_mass, freq_hz) + self.axle_modes.receptance(freq_hz)
+        """The axle-box receptance represented: ``-1/(m_w Omega^2) + Q_2^O + axle_residual``."""
+        q = rigid_receptance(self.half_mass, freq_hz) + self.axle_modes.receptance(freq_hz)
+        return q + self.axle_residual

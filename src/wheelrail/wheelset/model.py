@@ -300,7 +300,9 @@ def wheelset_greens_functions(
     Returns
     -------
     WheelsetGreensFunctions
-        ``.contact(t)``, ``.axle(t)`` in m/(N s), including the rigid part ``+t/m_w``.
+        ``.contact(t)``, ``.axle(t)`` in m/(N s), including the rigid part ``+t/m_w``.  For the
+        flexible wheelset ``.contact_residual`` / ``.axle_residual`` also hold the
+        quasi-static compliance of its modes above ``f_max_hz`` (see ``_residual``).
     """
     speed = non_negative("speed", speed, "m/s")
     positive("f_max_hz", f_max_hz, "Hz")
@@ -310,7 +312,29 @@ def wheelset_greens_functions(
         tables = [_ema_modes(ws, speed, load, f_max_hz) for load in _LOADS]
     else:
         raise ValueError(f"source must be 'model' or 'ema', got {source!r}")
-    return WheelsetGreensFunctions(ws.half_mass, tables[0], tables[1], speed)
+    res = [_residual(ws, speed, load, t, f_max_hz) for load, t in zip(_LOADS, tables, strict=True)]
+    return WheelsetGreensFunctions(ws.half_mass, tables[0], tables[1], speed, res[0], res[1])
+
+
+def _elastic(ws: Wheelset, freq_hz, speed: float, load: str) -> np.ndarray:
+    """The receptance with its rigid part ``-1/(m_w omega^2)`` removed, m/N."""
+    return wheelset_receptance(ws, freq_hz, speed, load=load) - rigid_receptance(
+        ws.half_mass, freq_hz
+    )
+
+
+def _residual(ws: Wheelset, speed: float, load: str, table: ModeTable, f_max_hz: float) -> float:
+    """Quasi-static compliance (m/N) of the modes above ``f_max_hz``, missing from Eq. (2).
+
+    Well below the band edge the difference between the receptance and its modal sum is the
+    flat stiffness-line contribution of the truncated modes; its median over 10 Hz to
+    ``f_max_hz/2`` (median: robust to the narrow misfits at resonances) estimates it.  Only the
+    flexible wheelset has such modes; a table of modes is complete by definition.
+    """
+    if ws.kind != "flexible":
+        return 0.0
+    f = np.linspace(10.0, 0.5 * f_max_hz, 801)
+    return float(np.median((_elastic(ws, f, speed, load) - table.receptance(f)).real))
 
 
 def _model_modes(ws: Wheelset, speed: float, load: str, f_max_hz: float) -> ModeTable:
@@ -357,10 +381,9 @@ def ema_fit(
     speed = non_negative("speed", speed, "m/s")
     load = _check_load(load)
     freq = paper_frequency_grid(10.0, positive("f_max_hz", f_max_hz, "Hz"))
-    half = ws.half_mass
 
     def elastic(f):
-        return wheelset_receptance(ws, f, speed, load=load) - rigid_receptance(half, f)
+        return _elastic(ws, f, speed, load)
 
     q2 = elastic(freq)
     table, poles = identify_modes(freq, q2, participation="eq5", exact=elastic)
