@@ -238,3 +238,54 @@ def test_flexible_path_with_stand_in():
     with pytest.raises(ValueError, match="custom flexible"):
         ws.to_dict()
     assert Wheelset.paper().to_dict() == {"kind": "paper"}
+
+
+# ---- the FE wheelset of the paper (Fig. 9) ---------------------------------------------------
+@pytest.fixture(scope="module")
+def paper_wheelset():
+    """The FE wheelset, built in this process so the test does not depend on the disk cache."""
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv("WHEELRAIL_CACHE_DIR", "off")
+        ws = Wheelset.paper()
+        ws.natural_frequencies()  # builds the model inside the context
+    return ws
+
+
+@pytest.mark.slow
+def test_fig9_rotation_matters_late_not_early(paper_wheelset):
+    """Fig. 9: G_2^W rotating and not nearly identical just after the impulse (1 ms at 400 km/h,
+    2 ms at 200 km/h); late in the record the split first bending pair beats."""
+    from scipy.signal import hilbert
+
+    modes = {
+        kmh: wheelset_greens_functions(paper_wheelset, kmh / 3.6, source="ema").modes
+        for kmh in (0, 200, 400)
+    }
+    for kmh, early in ((400, 1e-3), (200, 2e-3)):
+        t = np.arange(0, early, 1e-6)
+        g0, g = modes[0].greens_function(t), modes[kmh].greens_function(t)
+        assert np.max(np.abs(g - g0)) < 0.15 * np.max(np.abs(g0)), kmh
+    t = np.arange(1.75, 2.05, 2e-5)
+    late = (t >= 1.8) & (t <= 2.0)
+    ratio = {}
+    for kmh, table in modes.items():
+        envelope = np.abs(hilbert(table.greens_function(t)))[late]
+        ratio[kmh] = envelope.max() / envelope.min()
+    assert ratio[0] < 1.5  # one slowly decaying 119 Hz component
+    assert ratio[200] > 5 and ratio[400] > 5  # beating of the split pair
+
+
+@pytest.mark.slow
+def test_paper_wheelset_through_the_facade(paper_wheelset):
+    ws = paper_wheelset
+    assert ws.mass == pytest.approx(1105.2, rel=0.005) and ws.radius == 0.43
+    f = np.array([10.0, 20.0])  # the elastic static compliance is 1.6 % of the rigid one at 40 Hz
+    for load in ("contact", "axle"):
+        q = wheelset_receptance(ws, f, 400 / 3.6, load=load)
+        np.testing.assert_allclose(q.real, -1 / (ws.half_mass * (2 * np.pi * f) ** 2), rtol=0.01)
+    gf = wheelset_greens_functions(ws, 400 / 3.6)
+    # Eq. (2) leaves out the quasi-static compliance of the modes above 4 kHz; it is kept apart.
+    assert 0 < gf.contact_residual < 0.5 * gf.modes.receptance(0.0).real
+    assert gf.contact(0.1) == pytest.approx(
+        0.1 / ws.half_mass + gf.modes.greens_function(0.1), rel=1e-12
+    )

@@ -101,3 +101,47 @@ def test_bad_inputs(synthetic):
     ragged = np.sort(rng.uniform(10, 4000, 4000))
     with pytest.raises(ValueError, match="uniformly spaced"):
         identify_poles(ragged, ModeTable(F, Z, A).receptance(ragged))
+
+
+# ---- the FE wheelset of the paper (Table 2, Fig. 8) ------------------------------------------
+@pytest.fixture(scope="module")
+def paper_wheelset():
+    """The FE wheelset, built in this process so the test does not depend on the disk cache."""
+    from wheelrail.wheelset import Wheelset
+
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv("WHEELRAIL_CACHE_DIR", "off")
+        ws = Wheelset.paper()
+        ws.natural_frequencies()  # builds the model inside the context
+    return ws
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("kmh", [0, 400])
+def test_ema_of_fe_receptance_matches_reduced_model(paper_wheelset, kmh):
+    """The paper's route (EMA of the computed receptance) against the poles of the model.
+
+    Every well-excited mode (peak above 1 % of the largest) that is well apart from the others
+    (more than ten half-power bandwidths) must be found with f within 0.01 % and zeta within
+    6 %, and the median zeta error of those must be below 0.5 %.  At rest every identified zeta
+    must be eta/2 = 0.001 within 6 % (the paper's PolyMAX gave 0.094-0.107 %).
+    """
+    from wheelrail.wheelset import ema_fit
+
+    speed = kmh / 3.6
+    fit = ema_fit(paper_wheelset, speed)
+    f, z, a = paper_wheelset.model.modal_parameters(speed, load="contact")
+    peak = np.abs(a) / (2 * z * (2 * np.pi * f) ** 2)
+    gap = np.array([np.min(np.abs(np.delete(f, i) - f[i])) for i in range(f.size)])
+    check = (peak > 0.01 * peak.max()) & (gap > 10 * z * f)
+    assert check.sum() >= 8
+    zeta_err = []
+    for fs, zs in zip(f[check], z[check], strict=True):
+        k = np.argmin(np.abs(fit.modes.f_hz - fs))
+        assert abs(fit.modes.f_hz[k] / fs - 1) < 1e-4, fs
+        zeta_err.append(abs(fit.modes.zeta[k] / zs - 1))
+    assert max(zeta_err) < 0.06 and np.median(zeta_err) < 0.005, zeta_err
+    if kmh == 0:
+        np.testing.assert_allclose(fit.modes.zeta, 0.001, rtol=0.06)
+    err = reconstruction_error(fit.modes, fit.freq_hz, fit.q2)
+    assert err.imag_rms < 0.03 and err.max_over_peak < 0.02, err

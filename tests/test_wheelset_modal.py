@@ -168,3 +168,52 @@ def test_mode_table_is_immutable(table):
     assert ModeTable.from_rows(table.rows()).rows() == table.rows()
     with pytest.raises(ValueError, match="order"):
         table.greens_function(0.1, order=3)
+
+
+# ---- the FE wheelset: the modal sum against the inverse FFT of its own receptance ------------
+@pytest.fixture(scope="module")
+def paper_wheelset():
+    """The FE wheelset, built in this process so the test does not depend on the disk cache."""
+    from wheelrail.wheelset import Wheelset
+
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv("WHEELRAIL_CACHE_DIR", "off")
+        ws = Wheelset.paper()
+        ws.natural_frequencies()  # builds the model inside the context
+    return ws
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("kmh", [0, 400])
+def test_fe_modal_sum_equals_inverse_fft_of_fe_receptance(paper_wheelset, kmh):
+    """G_2 from the modes vs the inverse FFT of the FE receptance (not of the modes).
+
+    Both sides are band-limited the same way (0.25 Hz grid to 4096 Hz, cosine taper above
+    3.9 kHz), and the FE side has its quasi-static residual ``contact_residual`` (modes above the
+    table) removed, which Eq. (2) cannot hold and which would otherwise appear as a band-limited
+    delta at t = 0.  The modes are taken to 5 kHz so that the table is complete inside the
+    compared band.
+    """
+    from wheelrail.wheelset import wheelset_greens_functions, wheelset_receptance
+
+    ws, speed = paper_wheelset, kmh / 3.6
+    gf = wheelset_greens_functions(ws, speed, source="model", f_max_hz=5000.0)
+    df, f_top = 0.25, 4096.0
+    f = np.arange(1, int(f_top / df) + 1) * df
+    q2 = wheelset_receptance(ws, f, speed) - rigid_receptance(ws.half_mass, f)
+    q2 = q2 - gf.contact_residual
+    taper = 0.5 * (1 + np.cos(np.pi * np.clip((f - 3900.0) / (f_top - 3900.0), 0, 1)))
+    n = 2 * f.size
+
+    def band_limited_ifft(q):
+        # DC value: the receptance is flat at the bottom of the band.
+        return np.fft.irfft(np.concatenate([[q[0].real], q * taper]), n=n) * 2 * f_top
+
+    t = np.arange(n) / (2 * f_top)
+    keep = t < 2.0
+    g_fe = band_limited_ifft(q2)[keep]
+    g_modes = band_limited_ifft(gf.modes.receptance(f))[keep]
+    peak = np.max(np.abs(g_modes))
+    err = np.abs(g_fe - g_modes) / peak
+    assert np.max(err[t[keep] >= 5e-4]) < 0.01
+    assert np.max(err) < 0.05
