@@ -247,6 +247,7 @@ class FlexibleWheelset:
             orders ``+-m`` are degenerate); in rotation ``m`` is the signed order whose body-frame
             resonance appears at ``f_hz`` in the fixed frame.
         """
+        self.rotation_speed(speed)
         self._check_range(f_max_hz)
         return [(int(m), float(abs(p)) / (2 * np.pi)) for m, p, _ in
                 self._resonances(speed, None, f_max_hz)]
@@ -271,10 +272,9 @@ class FlexibleWheelset:
         if np.any(f == 0.0):
             raise ValueError("freq_hz must not contain 0 (the rigid-body receptance is infinite)")
         self._check_load(load)
+        omega = self.rotation_speed(speed)
         self._check_range(float(np.max(np.abs(f))))
-        Q = receptance_from_poles(
-            self.pole_sets(speed), self._rigid, self.rotation_speed(speed), f.ravel(), load
-        )
+        Q = receptance_from_poles(self.pole_sets(speed), self._rigid, omega, f.ravel(), load)
         return Q.reshape(f.shape)
 
     @property
@@ -311,6 +311,7 @@ class FlexibleWheelset:
             (1/kg, i.e. m/N rad^2/s^2), sorted by frequency.
         """
         self._check_load(load)
+        self.rotation_speed(speed)
         self._check_range(f_max_hz)
         res = self._resonances(speed, load, f_max_hz)
         p = np.array([x[1] for x in res])

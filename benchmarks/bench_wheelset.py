@@ -1,0 +1,88 @@
+"""Timings of the flexible-wheelset chain, stage by stage, with the work sizes.
+
+Stages: gmsh mesh; FE matrices of every order (stiffness, mass, Coriolis, spin softening,
+prestress solve and stress stiffening); modal reduction per order; poles at 400 km/h;
+receptances ``Q^W`` and ``Q^O`` on the paper's grid (0.5 Hz from 10 to 2000 Hz, 1 Hz from 2000
+to 4000 Hz). Then the whole chain through :class:`FlexibleWheelset` from a cold cache and again
+from the on-disk cache.
+
+Run: ``python benchmarks/bench_wheelset.py``.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+import time
+
+import numpy as np
+
+from wheelrail.wheelset.fe import AxisymmetricFE
+from wheelrail.wheelset.flexible import FlexibleWheelset
+from wheelrail.wheelset.geometry import WheelsetGeometry
+from wheelrail.wheelset.mesh import mesh_wheelset
+from wheelrail.wheelset.rotating import order_poles, receptance_from_poles, reduce_order
+
+SPEED = 400 / 3.6
+GRID = np.concatenate([np.arange(10.0, 2000.0, 0.5), np.arange(2000.0, 4000.0 + 1e-9, 1.0)])
+
+
+def _clock(label, fn):
+    t = time.perf_counter()
+    out = fn()
+    print(f"{label:<46s} {time.perf_counter() - t:8.2f} s")
+    return out
+
+
+def staged(ws: FlexibleWheelset) -> None:
+    g: WheelsetGeometry = ws.geometry
+    mesh = _clock("mesh (gmsh, quadratic triangles)", lambda: mesh_wheelset(g, ws.mesh_size))
+    fe = AxisymmetricFE(mesh, ws.young, ws.poisson, ws.density)
+
+    def matrices():
+        fe.mass, fe.coriolis, fe.spin_softening
+        for m in range(ws.orders + 1):
+            fe.stiffness(m), fe.stress_stiffening(m)
+
+    _clock(f"FE matrices, orders 0..{ws.orders}", matrices)
+    reds = _clock(
+        f"modal reduction (modes to {ws.f_cut_hz:.0f} Hz)",
+        lambda: [reduce_order(fe, m, ws.f_cut_hz) for m in range(ws.orders + 1)],
+    )
+    omega = SPEED / g.rolling_radius
+    sets = _clock(
+        "poles and residues at 400 km/h",
+        lambda: [s for m, r in enumerate(reds)
+                 for s in order_poles(r, m, omega, ws.loss_factor, ws.stress_stiffening)],
+    )
+    rigid = {"contact": float(reds[1]["rigid_c"]), "axle": float(reds[1]["rigid_o"])}
+    _clock(
+        f"Q^W and Q^O on the paper grid ({GRID.size} freqs)",
+        lambda: [receptance_from_poles(sets, rigid, omega, GRID, k) for k in ("contact", "axle")],
+    )
+    print(f"sizes: {mesh.n_nodes} nodes, {mesh.elements.shape[0]} 6-node triangles, "
+          f"{fe.n_dofs} dofs per order, {2 * ws.orders + 1} orders, modes per order "
+          f"{[len(r['lam']) for r in reds]}, {GRID.size} frequencies")
+
+
+def chain(ws_kwargs: dict) -> None:
+    def run():
+        ws = FlexibleWheelset(**ws_kwargs)
+        return ws.receptance(GRID, SPEED), ws.receptance(GRID, SPEED, "axle")
+
+    os.environ["WHEELRAIL_CACHE_DIR"] = "off"
+    _clock("whole chain, no cache", run)
+    with tempfile.TemporaryDirectory() as tmp:
+        os.environ["WHEELRAIL_CACHE_DIR"] = tmp
+        _clock("whole chain, cold cache (builds and stores)", run)
+        try:
+            _clock("whole chain, from the cache", run)
+        except EOFError as exc:
+            print(f"whole chain, from the cache: FAILED, the cache file is empty ({exc}); "
+                  "see wheelrail.cache (np.savez appends '.npz' to the temporary name)")
+
+
+if __name__ == "__main__":
+    print(f"flexible wheelset, {os.cpu_count()} cores")
+    staged(FlexibleWheelset.paper())
+    chain({})

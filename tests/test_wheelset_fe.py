@@ -1,0 +1,114 @@
+"""Axisymmetric Fourier finite elements: rigid fields, prestress, regularity, mesh convergence."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import scipy.sparse.linalg as spla
+
+from wheelrail.wheelset.fe import AxisymmetricFE
+from wheelrail.wheelset.geometry import WheelsetGeometry
+from wheelrail.wheelset.mesh import mesh_wheelset
+
+
+@pytest.fixture(scope="module", params=["hollow", "solid"])
+def fe(request):
+    g = WheelsetGeometry() if request.param == "hollow" else WheelsetGeometry(bore_radius=0.0)
+    return AxisymmetricFE(mesh_wheelset(g, 0.04), 2.1e11, 0.3, 7850.0)
+
+
+def _free(fe, m, full):
+    P = fe.constraint(m)
+    return P, (P.T @ full) / np.asarray(P.sum(axis=0)).ravel()
+
+
+def test_matrices_are_symmetric(fe):
+    for A in (fe.stiffness(3), fe.mass, fe.coriolis, fe.spin_softening, fe.stress_stiffening(2)):
+        assert abs(A - A.T).max() <= 1e-12 * abs(A).max()
+
+
+def test_translation_is_a_rigid_mode_of_order_one(fe):
+    full = np.zeros(fe.n_dofs)
+    full[0::3] = full[1::3] = 1.0  # U_r = V_theta: a vertical translation (regular on the axis)
+    P, x = _free(fe, 1, full)
+    assert np.allclose(P @ x, full)
+    scale = abs(fe.stiffness(1)).max()
+    assert np.abs(P.T @ (fe.stiffness(1) @ full)).max() < 1e-9 * scale
+    assert np.abs(fe.stress_stiffening(1) @ full).max() < 1e-9 * abs(fe.stress_stiffening(1)).max()
+    # the Coriolis matrix maps the translation to its in-plane mass: it decouples from the rest
+    assert np.allclose(fe.coriolis @ full, fe.spin_softening @ full)
+
+
+def test_spin_is_a_rigid_mode_of_order_zero_and_prestress_obeys_the_virial(fe):
+    full = np.zeros(fe.n_dofs)
+    full[1::3] = fe.mesh.nodes[:, 0]  # V_theta = r
+    K0 = fe.stiffness(0)
+    assert np.abs(K0 @ full).max() < 1e-9 * abs(K0).max() * fe.mesh.nodes[:, 0].max()
+    # ∫ (sigma_rr + sigma_tt) dV = Omega^2 * J_y exactly (free body under centrifugal load)
+    ks = full @ (fe.stress_stiffening(0) @ full)
+    mp = full @ (fe.spin_softening @ full)
+    assert ks == pytest.approx(mp, rel=1e-9)
+    # and, by axisymmetry, K_sigma - Omega^2*M_perp annihilates the spin (no rigid-spin stiffness)
+    r = (fe.stress_stiffening(0) - fe.spin_softening) @ full
+    assert np.linalg.norm(r) < 2e-2 * np.linalg.norm(fe.spin_softening @ full)
+
+
+def test_regularity_conditions_on_the_axis():
+    g = WheelsetGeometry(bore_radius=0.0)
+    fe = AxisymmetricFE(mesh_wheelset(g, 0.04), 2.1e11, 0.3, 7850.0)
+    axis = np.flatnonzero(fe.mesh.nodes[:, 0] == 0.0)
+    assert axis.size > 3
+    for m, fixed in ((0, (0, 1)), (1, (2,)), (2, (0, 1, 2)), (5, (0, 1, 2))):
+        P = fe.constraint(m)
+        rows = np.asarray(abs(P).sum(axis=1)).ravel()
+        for c in fixed:
+            assert np.all(rows[3 * axis + c] == 0), (m, c)
+    # |m| = 1: V_theta follows U_r on the axis
+    P = fe.constraint(1)
+    x = np.random.default_rng(0).standard_normal(P.shape[1])
+    u = P @ x
+    assert np.allclose(u[3 * axis + 1], u[3 * axis])
+
+
+def test_centrifugal_prestress_is_tensile_hoop_in_the_rim():
+    g = WheelsetGeometry()
+    fe = AxisymmetricFE(mesh_wheelset(g, 0.04), 2.1e11, 0.3, 7850.0)
+    rim = fe._r > g.rolling_radius - g.rim_thickness / 2
+    hoop = fe.prestress[..., 1][rim]
+    # bounded by a free thin ring (sigma_tt = rho*Omega^2*R^2) and the rim of a solid disc,
+    # (1 - nu)/4 * rho*Omega^2*R^2: the web holds the rim back
+    ring = 7850.0 * g.rolling_radius**2
+    assert (1 - 0.3) / 4 * ring < np.median(hoop) < ring
+
+
+def _frequencies(size, orders, f_max=4000.0):
+    fe = AxisymmetricFE(mesh_wheelset(WheelsetGeometry(), size), 2.1e11, 0.3, 7850.0)
+    out = {}
+    for m in orders:
+        P = fe.constraint(m)
+        K = (P.T @ fe.stiffness(m) @ P).tocsc()
+        M = (P.T @ fe.mass @ P).tocsc()
+        w = spla.eigsh(K, k=16, M=M, sigma=-((2 * np.pi * 5) ** 2), return_eigenvectors=False)
+        f = np.sort(np.sqrt(np.abs(w)) / (2 * np.pi))
+        out[m] = f[(f > 1.0) & (f < f_max)]
+    return out
+
+
+def _max_change(a, b):
+    return max(np.max(np.abs(b[m][: len(a[m])] / a[m] - 1)) for m in a if len(a[m]))
+
+
+def test_mesh_convergence_quick():
+    coarse, fine = _frequencies(0.03, (1, 2, 3)), _frequencies(0.02, (1, 2, 3))
+    assert _max_change(fine, coarse) < 1e-2
+
+
+@pytest.mark.slow
+def test_mesh_convergence_below_4khz():
+    """Default mesh (0.02 m, 2238 nodes) against one twice as fine: every natural frequency below
+    4 kHz of every order with modes there changes by less than 0.5 %."""
+    orders = range(0, 7)
+    default, fine = _frequencies(0.02, orders), _frequencies(0.01, orders)
+    change = _max_change(fine, default)
+    print(f"max change of natural frequencies below 4 kHz, 0.02 -> 0.01 m: {100 * change:.3f} %")
+    assert change < 5e-3
