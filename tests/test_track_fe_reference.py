@@ -160,6 +160,24 @@ def test_fe_reference_setting_is_converged():
     assert np.max(np.abs(ref / fine - 1)) < 1e-5
 
 
+def test_fe_single_spring_pinned_pinned_resonance_is_the_simply_supported_span():
+    """With point springs at the sleepers, sin(pi x/L) never moves a spring: the track has an
+    undamped mode at the first simply-supported Timoshenko frequency of one bay (940.517 Hz for
+    Table 1), and the FE mid-span receptance peaks there (FE: 940.53 Hz)."""
+    EI, kGA, rhoA, rhoI = _rail(SINGLE)
+    b = np.pi / SINGLE.sleeper_spacing
+    # det D(beta, omega) = 0 is a quadratic in omega^2
+    a2 = rhoA * rhoI
+    a1 = -(rhoA * (EI * b**2 + kGA) + rhoI * kGA * b**2)
+    a0 = kGA * b**2 * (EI * b**2 + kGA) - (b * kGA) ** 2
+    f_pp = np.sqrt(np.min(np.roots([a2, a1, a0]).real)) / (2 * np.pi)
+    assert f_pp == pytest.approx(940.517, abs=1e-3)
+    f = f_pp + np.array([-1.0, -0.1, -0.04, -0.02, 0.0, 0.01, 0.02, 0.04, 0.1, 1.0])
+    a = np.abs(fe_receptance(SINGLE, f, 0.325, 0.325, **PERIODIC))
+    assert abs(f[np.argmax(a)] - f_pp) < 0.03
+    assert a.max() > 20 * max(a[0], a[-1])
+
+
 @pytest.mark.parametrize("track", [PAPER, SINGLE], ids=["pair", "single"])
 @pytest.mark.parametrize("x", [0.325, 0.0])
 def test_fe_low_frequency_limit_is_the_static_deflection(track, x):
