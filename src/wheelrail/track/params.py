@@ -12,7 +12,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from .._validate import non_negative, positive
+from .._validate import positive
 
 
 @dataclass(frozen=True)
@@ -80,7 +80,7 @@ class Pad:
     Parameters
     ----------
     stiffness : total vertical stiffness k_p, N/m
-    damping : total viscous damping c_p, N s/m
+    damping : total viscous damping c_p, N s/m (> 0; use a small value for a nearly undamped pad)
     length : longitudinal length b_s of the pad, m
     springs : 2 (default) for a spring pair, 1 for a single point spring at the sleeper
     separation : distance between the two springs, m; default ``length/sqrt(3)``
@@ -94,7 +94,8 @@ class Pad:
 
     def __post_init__(self):
         object.__setattr__(self, "stiffness", positive("Pad.stiffness", self.stiffness, "N/m"))
-        object.__setattr__(self, "damping", non_negative("Pad.damping", self.damping, "N s/m"))
+        # Some damping is needed: it is what selects the outgoing (decaying) Floquet waves.
+        object.__setattr__(self, "damping", positive("Pad.damping", self.damping, "N s/m"))
         object.__setattr__(self, "length", positive("Pad.length", self.length, "m"))
         if self.springs not in (1, 2):
             raise ValueError(f"Pad.springs must be 1 (point spring) or 2 (pair), got {self.springs!r}")

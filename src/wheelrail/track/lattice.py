@@ -1,0 +1,123 @@
+"""Closed-form lattice sums of the free-beam receptance (MODEL.md 1.2).
+
+With ``beta_m = beta + 2*pi*m/L`` Poisson summation gives
+
+    S(e, beta, omega) = (1/L) sum_m H(beta_m, omega) exp(i*beta_m*e)
+                      = sum_n g(n*L + e, omega) exp(-i*beta*n*L),
+
+and with ``g = sum_r C_r exp(-i*k_r*|x|)`` the right side is two geometric series per wave, for
+``0 <= e < L``:
+
+    S = sum_r C_r [ exp(-i*k_r*e) / (1 - exp(-i*(k_r + beta)*L))
+                  + exp(+i*k_r*e) * exp(-i*(k_r - beta)*L) / (1 - exp(-i*(k_r - beta)*L)) ].
+
+Other ``e`` follow from ``S(e - L) = exp(-i*beta*L) * S(e)``.  The truncated sum over ``m``
+converges like ``1/m`` and is used only in the tests.
+
+``S`` depends on ``omega^2`` only and is analytic at ``omega = 0`` (for ``beta`` off the
+reciprocal lattice), but the wave form loses digits there (the amplitudes grow like
+``|omega|^-3/2`` and cancel).  Frequencies with ``|omega| < SMALL_OMEGA`` are therefore evaluated
+at ``SMALL_OMEGA``; the relative error is of order ``(SMALL_OMEGA/omega_beta)^2`` with
+``omega_beta = beta^2*sqrt(EI/rhoA)`` (about 1e-8 at beta = 0.5 rad/m; round-off of the wave form
+at that frequency is about 1e-9).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+from .beam import beam_constants, receptance_scalar, waves
+from .params import Rail
+
+SMALL_OMEGA = 0.01  # rad/s
+
+
+@numba.njit(cache=True, inline="always")
+def regular_omega(w):
+    """``w``, or ``+-SMALL_OMEGA`` when closer to 0 (see the module docstring)."""
+    return math.copysign(SMALL_OMEGA, w) if abs(w) < SMALL_OMEGA else w
+
+
+@numba.njit(cache=True, inline="always")
+def _phi(u, e_minus, e_eps, eps):
+    """``1/(1 - exp(-u)) - exp(u*eps)/u`` given ``e_minus = exp(-u)``, ``e_eps = exp(u*eps)``.
+
+    Regular at ``u = 0`` (the two poles cancel); a Taylor series there keeps every digit.
+    """
+    if abs(u) > 0.05:
+        return 1.0 / (1.0 - e_minus) - e_eps / u
+    e2 = eps * eps
+    return (0.5 - eps) + u * ((1.0 / 12.0 - 0.5 * e2) + u * (-e2 * eps / 6.0 + u * (
+        (-1.0 / 720.0 - e2 * e2 / 24.0) - u * e2 * e2 * eps / 120.0)))
+
+
+@numba.njit(cache=True)
+def reduced_lattice_triple(d, beta, w, L, EI, kGA, rhoA, rhoI):
+    """``(S'(0), S'(d), S'(-d))`` at one ``(beta, w)``, ``0 <= d < L``, with
+    ``S'(e) = S(e) - H(beta, w)*exp(i*beta*e)/L`` (the lattice sum without its ``m = 0`` term).
+
+    Removing the ``m = 0`` term analytically, wave by wave, takes the free-beam pole at
+    ``beta = -+k_r`` out of the geometric series exactly; what is left is regular there.  For
+    each wave, with ``u = i*(k + beta)*L`` and ``v = i*(beta - k)*L``,
+    ``S'_r(e) = C_r*[exp(-i*k*e)*phi(u, e/L) - exp(i*k*e)*phi(v, e/L)]`` (see :func:`_phi`).
+    These are the entries a spring pair at ``-+d/2`` needs.
+    """
+    k1, c1, k2, c2 = waves(regular_omega(w), EI, kGA, rhoA, rhoI)
+    eps = d / L
+    eb_l = np.exp(1j * beta * L)
+    eb_d = np.exp(1j * beta * d)
+    s0 = 0j
+    sd = 0j
+    sm = 0j
+    for k, c in ((k1, c1), (k2, c2)):
+        ek_l = np.exp(-1j * k * L)
+        ek_d = np.exp(-1j * k * d)
+        u = 1j * (k + beta) * L
+        v = 1j * (beta - k) * L
+        fu = ek_l / eb_l  # exp(-u)
+        fv = 1.0 / (ek_l * eb_l)  # exp(-v)
+        # e = 0
+        s0 += c * (_phi(u, fu, 1.0, 0.0) - _phi(v, fv, 1.0, 0.0))
+        # e = d: exp(u*eps) = exp(i(k + beta)d), exp(v*eps) = exp(i(beta - k)d)
+        sd += c * (ek_d * _phi(u, fu, eb_d / ek_d, eps) - _phi(v, fv, eb_d * ek_d, eps) / ek_d)
+        # e = -d: S'(-d) = exp(-i beta L) S'(L - d), with eps -> 1 - eps
+        el = ek_l / ek_d  # exp(-i k (L - d))
+        ebl = eb_l / eb_d  # exp(i beta (L - d))
+        sm += c * (el * _phi(u, fu, ebl / el, 1.0 - eps) - _phi(v, fv, ebl * el, 1.0 - eps) / el) / eb_l
+    return s0, sd, sm
+
+
+@numba.njit(cache=True)
+def _lattice_array(e, beta, omega, L, EI, kGA, rhoA, rhoI):
+    out = np.empty(e.shape, dtype=np.complex128)
+    for i in range(e.size):
+        shift = math.floor(e[i] / L)
+        e0 = e[i] - shift * L
+        w = regular_omega(omega[i])
+        m0 = receptance_scalar(beta[i] ** 2, w * w, EI, kGA, rhoA, rhoI) * np.exp(1j * beta[i] * e0) / L
+        reduced = reduced_lattice_triple(e0, beta[i], w, L, EI, kGA, rhoA, rhoI)[1]
+        out[i] = (reduced + m0) * np.exp(1j * beta[i] * shift * L)
+    return out
+
+
+def lattice_sum(rail: Rail, spacing: float, e, beta, omega) -> np.ndarray:
+    """``S(e, beta, omega)`` of the module docstring (as ``S' + m = 0 term``); arguments broadcast.
+
+    Parameters
+    ----------
+    rail : the rail
+    spacing : sleeper spacing L, m
+    e : offset(s), m (any real value)
+    beta : wavenumber(s), rad/m
+    omega : angular frequency(ies), rad/s
+
+    Returns
+    -------
+    complex ndarray, m/N
+    """
+    e, beta, omega = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (e, beta, omega)))
+    out = _lattice_array(e.ravel(), beta.ravel(), omega.ravel(), spacing, *beam_constants(rail))
+    return out.reshape(e.shape)

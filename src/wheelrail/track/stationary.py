@@ -1,0 +1,137 @@
+"""Stationary receptance of the periodic track by Floquet transfer matrices (MODEL.md 1.3).
+
+Between springs the rail obeys the homogeneous Timoshenko equations, written for the state
+``y = (w, w', psi, psi')`` as ``y' = C(omega) y``; a segment of length ``l`` transfers the state
+by ``expm(C*l)``.  A spring of complex stiffness ``s`` at ``x_s`` makes the shear force jump,
+``w'`` by ``+s*w/kGA``; a unit downward force makes ``w'`` jump by ``-1/kGA``.  The product over
+one bay is the cell transfer matrix; its eigenvalues ``mu`` (pairs ``mu, 1/mu``) are the Floquet
+multipliers, and with pad damping exactly two have ``|mu| < 1``.  The response to a point force
+in a cell is the unique combination of waves decaying away from that cell on either side.
+
+This is exact (no truncation, no quadrature) and is the reference against which the moving-load
+harmonics of :mod:`wheelrail.track.moving` are checked at ``c -> 0``.  Cells here run from one
+mid-span to the next, ``[(n - 1/2)*L, (n + 1/2)*L)``, so a sleeper sits at each cell centre.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.linalg import expm
+
+from .beam import beam_constants
+from .params import Track
+
+
+def _state_matrix(track: Track, omega: np.ndarray) -> np.ndarray:
+    """``C(omega)`` of the module docstring, shape ``(n_omega, 4, 4)``."""
+    EI, kGA, rhoA, rhoI = beam_constants(track.rail)
+    w2 = omega**2
+    C = np.zeros(omega.shape + (4, 4))
+    C[..., 0, 1] = 1.0
+    C[..., 1, 0] = -rhoA * w2 / kGA
+    C[..., 1, 3] = 1.0
+    C[..., 2, 3] = 1.0
+    C[..., 3, 1] = -kGA / EI
+    C[..., 3, 2] = (kGA - rhoI * w2) / EI
+    return C
+
+
+class _FloquetTrack:
+    """Per-frequency Floquet decomposition of the periodic track; evaluates responses."""
+
+    def __init__(self, track: Track, omega: np.ndarray):
+        self.track = track
+        self.omega = omega
+        self.kGA = track.rail.shear_stiffness
+        L = track.sleeper_spacing
+        self.C = _state_matrix(track, omega)
+        # Spring positions within the cell [-L/2, L/2), measured from its left edge.
+        self.springs = np.sort(track.pad.offsets) + 0.5 * L
+        self.s = track.pad.support_stiffness(omega)
+        self.cell = self.propagate(np.broadcast_to(np.eye(4), omega.shape + (4, 4)), 0.0, L)
+        mu, vec = np.linalg.eig(self.cell)
+        order = np.argsort(np.abs(mu), axis=-1)
+        mu = np.take_along_axis(mu, order, axis=-1)
+        vec = np.take_along_axis(vec, order[..., None, :], axis=-1)
+        if np.any(np.abs(np.abs(mu[..., 1]) - 1.0) < 1e-12):
+            raise ValueError("Floquet waves could not be separated: increase Pad.damping")
+        self.mu_right, self.vec_right = mu[..., :2], vec[..., :2]  # decay towards +x
+        self.mu_left, self.vec_left = mu[..., 2:], vec[..., 2:]  # decay towards -x
+
+    def segment(self, length) -> np.ndarray:
+        """``expm(C*length)`` for every frequency; ``length`` scalar or per-frequency array."""
+        length = np.broadcast_to(np.asarray(length, dtype=float), self.omega.shape)
+        return expm(self.C * length[..., None, None])
+
+    def propagate(self, y: np.ndarray, start, stop) -> np.ndarray:
+        """Carry state(s) ``y (..., 4, k)`` from ``start`` to ``stop`` within one cell (m from its left edge).
+
+        ``start``/``stop`` are scalars or per-frequency arrays with ``start <= stop``; springs at
+        positions in ``[start, stop)`` act (a spring exactly at ``start`` is crossed).
+        """
+        start = np.broadcast_to(np.asarray(start, dtype=float), self.omega.shape)
+        stop = np.broadcast_to(np.asarray(stop, dtype=float), self.omega.shape)
+        here = start
+        y = np.asarray(y, dtype=complex)
+        for xs in self.springs:
+            crossed = (xs >= start) & (xs < stop)
+            to = np.where(crossed, xs, here)
+            y = self.segment(to - here) @ y
+            jump = np.where(crossed, self.s / self.kGA, 0.0)
+            y[..., 1, :] += jump[..., None] * y[..., 0, :]
+            here = to
+        return self.segment(stop - here) @ y
+
+    def receptance(self, x, xi) -> np.ndarray:
+        """Displacement at ``x`` per unit force at ``xi`` (m/N), per frequency; ``x``, ``xi`` scalars."""
+        L = self.track.sleeper_spacing
+        # Shift both so that the load is in cell 0 (periodicity of the track).
+        n_load = np.floor((xi + 0.5 * L) / L)
+        xi_c = xi - n_load * L + 0.5 * L  # from the left edge of cell 0
+        x_rel = x - n_load * L + 0.5 * L
+        n_resp = int(np.floor(x_rel / L))
+        x_c = x_rel - n_resp * L
+        jump = np.zeros(self.omega.shape + (4, 1), dtype=complex)
+        jump[..., 1, 0] = -1.0 / self.kGA
+        rhs = self.propagate(jump, xi_c, L)[..., 0]
+        lhs = np.concatenate(
+            [self.vec_right, -self.vec_left @ _diag(self.mu_left)], axis=-1
+        )  # cell @ vec_left = vec_left @ diag(mu_left)
+        coef = np.linalg.solve(lhs, rhs[..., None])[..., 0]
+        beta, alpha = coef[..., :2], coef[..., 2:]
+        if n_resp >= 1:
+            y0 = self.vec_right @ (beta * self.mu_right ** (n_resp - 1))[..., None]
+        else:
+            y0 = self.vec_left @ (alpha * self.mu_left**n_resp)[..., None]
+        if n_resp == 0 and x_c >= xi_c:
+            # Inside the loaded cell, beyond the load: start from the load with its jump.
+            y_at_load = self.propagate(self.vec_left @ alpha[..., None], 0.0, xi_c) + jump
+            y = self.propagate(y_at_load, xi_c, x_c)
+        else:
+            y = self.propagate(y0, 0.0, x_c)
+        return y[..., 0, 0]
+
+
+def _diag(v: np.ndarray) -> np.ndarray:
+    out = np.zeros(v.shape + (v.shape[-1],), dtype=v.dtype)
+    idx = np.arange(v.shape[-1])
+    out[..., idx, idx] = v
+    return out
+
+
+def stationary_receptance(track: Track, omega, x: float, xi: float) -> np.ndarray:
+    """Receptance ``R(x, xi, omega)`` of the periodic track (m/N), exact.
+
+    Parameters
+    ----------
+    track : the track
+    omega : angular frequency(ies), rad/s; any sign (``R(-omega) = conj(R(omega))``), 0 allowed
+    x : response position along the track, m (sleepers at multiples of the spacing)
+    xi : force position, m
+    """
+    omega = np.atleast_1d(np.asarray(omega, dtype=float))
+    shape = omega.shape
+    omega = omega.ravel()
+    negative = omega < 0
+    out = _FloquetTrack(track, np.abs(omega)).receptance(float(x), float(xi))
+    return np.where(negative, np.conj(out), out).reshape(shape)
