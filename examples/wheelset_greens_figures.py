@@ -4,7 +4,9 @@ Fig. 8: real and imaginary part (the latter shown positive) of the elastic conta
 ``Q_2^W`` of the wheelset rotating at 400 km/h, computed by the FE model and reconstructed from
 the EMA-identified modes with Eq. (2).  Fig. 9: the elastic Green's function ``G_2^W(t)`` (Eq. 3,
 rigid part excluded) not rotating and at 200 and 400 km/h, over (a) 0-2 s, (b) 0-10 ms,
-(c) 1.8-2 s.  The identified resonances are printed in the layout of Table 2.
+(c) 1.8-2 s.  The identified resonances are printed in the layout of Table 2.  Fig. 8 also shows
+Eq. (2) plus the quasi-static residual of the modes above 4 kHz, which explains the offset of
+the real part between resonances.
 
     python examples/wheelset_greens_figures.py [--out DIR]
 """
@@ -33,6 +35,8 @@ def figure8(fit, path):
     fig, (ax_re, ax_im) = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
     ax_re.plot(fit.freq_hz, fit.q2.real, "k-", lw=0.8, label="FE")
     ax_re.plot(fit.freq_hz, rec.real, "r--", lw=0.8, label="from Eq. (2), EMA modes")
+    ax_re.plot(fit.freq_hz, rec.real + fit.residual, "b:", lw=0.8,
+               label=f"Eq. (2) + residual {fit.residual:.2e} m/N")  # fmt: skip
     ax_re.set_ylabel("Re $Q_2^W$ (m/N)")
     ax_re.set_yscale("symlog", linthresh=1e-9)
     ax_re.set_title(
@@ -49,7 +53,7 @@ def figure8(fit, path):
     fig.tight_layout()
     fig.savefig(path, dpi=130)
     plt.close(fig)
-    return err
+    return err, reconstruction_error(fit.modes, fit.freq_hz, fit.q2 - fit.residual)
 
 
 def figure9(tables, path):
@@ -88,11 +92,13 @@ def main():
     ws = Wheelset.paper()
     fits = {kmh: ema_fit(ws, kmh / 3.6) for kmh in SPEEDS_KMH}
     table2(fits)
-    err = figure8(fits[400], args.out / "fig8_receptance_reconstruction.png")
-    print(
-        f"Fig. 8 reconstruction at 400 km/h: rms {err.rms:.2%} (real {err.real_rms:.2%}, "
-        f"imag {err.imag_rms:.2%}), max/peak {err.max_over_peak:.2%}"
-    )
+    err, err_res = figure8(fits[400], args.out / "fig8_receptance_reconstruction.png")
+    for label, e in (("Eq. (2)", err), ("Eq. (2) + residual", err_res)):
+        print(
+            f"Fig. 8 reconstruction at 400 km/h, {label}: rms {e.rms:.2%} "
+            f"(real {e.real_rms:.2%}, imag {e.imag_rms:.2%}), max/peak {e.max_over_peak:.2%}"
+        )
+    print(f"residual compliance of the modes above 4 kHz: {fits[400].residual:.3e} m/N")
     figure9({k: f.modes for k, f in fits.items()}, args.out / "fig9_greens_functions.png")
     print(f"wrote {args.out / 'fig8_receptance_reconstruction.png'}")
     print(f"wrote {args.out / 'fig9_greens_functions.png'}")

@@ -11,6 +11,7 @@ from wheelrail.wheelset.modal import (
     fit_participation_factors,
     greens_function,
     participation_factors,
+    residual_compliance,
     rigid_receptance,
 )
 
@@ -136,6 +137,18 @@ def test_least_squares_participation_factors(table):
     np.testing.assert_allclose(a, A, rtol=1e-8)
 
 
+def test_residual_compliance_of_truncated_modes(table):
+    """Dropping the two top modes from a table leaves their stiffness line below the band."""
+    f = np.arange(10, 4000, 0.5)
+    truncated = ModeTable(F[:-2], Z[:-2], A[:-2])
+    u = residual_compliance(truncated, f, table.receptance(f), 1000.0)
+    static = np.sum(A[-2:] / (2 * np.pi * F[-2:]) ** 2)
+    assert u == pytest.approx(static, rel=0.05)
+    assert residual_compliance(table, f, table.receptance(f), 1000.0) == pytest.approx(0, abs=1e-20)
+    with pytest.raises(ValueError, match="no frequencies"):
+        residual_compliance(table, f, table.receptance(f), 5.0)
+
+
 def test_greens_functions_pair(table):
     gf = WheelsetGreensFunctions(HALF_MASS, table, ModeTable(F[:2], Z[:2], A[:2]), speed=111.1)
     f = np.array([100.0, 1000.0])
@@ -145,6 +158,11 @@ def test_greens_functions_pair(table):
     t = np.linspace(0, 0.01, 11)
     np.testing.assert_allclose(gf.contact(t), t / HALF_MASS + table.greens_function(t))
     assert gf.axle(0.01) != gf.contact(0.01)
+    with_residual = WheelsetGreensFunctions(HALF_MASS, table, table, contact_residual=1e-10)
+    np.testing.assert_allclose(
+        with_residual.contact_receptance(f), gf.contact_receptance(f) + 1e-10
+    )
+    np.testing.assert_allclose(with_residual.contact(t), gf.contact(t))  # U delta(t) kept apart
 
 
 @pytest.mark.parametrize(

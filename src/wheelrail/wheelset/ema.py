@@ -6,12 +6,14 @@ same with open tools, band by band:
 
 1. peaks of ``|dQ_2/df|`` (or of ``|Q_2|`` for noisy data) are grouped into frequency bands
    (close peaks share a band);
-2. in each band sdypy-EMA's LSCF estimator gives poles for increasing model order, and
+2. in each band (shifted down in frequency so that LSCF's unit-circle mapping stays well
+   conditioned) sdypy-EMA's LSCF estimator gives poles for increasing model order, and
    ``select_closest_poles`` picks the stable pole nearest to each peak;
-3. LSCF alone gets lightly damped modes (``zeta ~ 0.001``, peaks narrower than the 0.5 Hz grid)
-   only to ~10 % in damping, so the poles are then refined by a nonlinear least-squares fit of a
-   pole-residue model (complex residues, lower and upper residual terms) to the band data: the
-   residues enter linearly and are projected out, only ``(f_s, zeta_s)`` are iterated;
+3. LSCF gets lightly damped modes (``zeta ~ 0.001``, peaks narrower than the 0.5 Hz grid) only
+   to about 1-10 % in damping, so the poles are then refined by a nonlinear least-squares fit
+   of a pole-residue model (complex residues, lower and upper residual terms) to the band data,
+   in a second pass with the neighbouring bands' poles included: the residues enter linearly
+   and are projected out, only ``(f_s, zeta_s)`` are iterated;
 4. the participation factors follow from Eq. (5), with ``Im Q_2(Omega_r)`` taken from the
    refined band fit (an accurate interpolant between grid points) or from an exact evaluator
    of the model, or from a least-squares fit of Eq. (2) to the whole receptance.

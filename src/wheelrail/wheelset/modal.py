@@ -246,6 +246,23 @@ def fit_participation_factors(f_hz, zeta, freq_hz, q2, *, upper_residual: bool =
     return sol[: len(basis)]
 
 
+def residual_compliance(modes: ModeTable, freq_hz, q2, f_upto_hz: float) -> float:
+    """Quasi-static compliance (m/N) of the modes above a table's band, missing from Eq. (2).
+
+    Well below the band edge the difference between an elastic receptance ``q2`` and the modal
+    sum of its table is the flat stiffness line of the truncated modes; this returns the median
+    of its real part over ``10 Hz <= f <= f_upto_hz`` (median: robust to the narrow misfits at
+    resonances).  Choose ``f_upto_hz`` well below the first mode above the band (half the band
+    edge is safe).
+    """
+    f = np.asarray(freq_hz, dtype=float)
+    sel = (f >= 10.0) & (f <= f_upto_hz)
+    if not sel.any():
+        raise ValueError(f"no frequencies between 10 Hz and f_upto_hz={f_upto_hz} Hz")
+    diff = np.asarray(q2, dtype=complex)[sel] - modes.receptance(f[sel])
+    return float(np.median(diff.real))
+
+
 @dataclass(frozen=True, eq=False)
 class WheelsetGreensFunctions:
     """The two Green's functions of a half wheelset at the contact point (Eqs. 4 and 6).

@@ -13,14 +13,13 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from functools import cached_property
-from pathlib import Path
 
 import numpy as np
 
 from .._validate import non_negative, positive
 from .ema import PoleEstimate, identify_modes, paper_frequency_grid
 from .measured import read_frf
-from .modal import ModeTable, WheelsetGreensFunctions, rigid_receptance
+from .modal import ModeTable, WheelsetGreensFunctions, residual_compliance, rigid_receptance
 
 _LOADS = ("contact", "axle")
 _NO_MODES = ModeTable.from_rows([])
@@ -171,7 +170,6 @@ class Wheelset:
             axle_modes=axle,
             fixed_mass=mass,
             fixed_radius=radius,
-            spec={"measured": str(Path(path))},
         )
 
     @classmethod
@@ -302,18 +300,19 @@ def wheelset_greens_functions(
     WheelsetGreensFunctions
         ``.contact(t)``, ``.axle(t)`` in m/(N s), including the rigid part ``+t/m_w``.  For the
         flexible wheelset ``.contact_residual`` / ``.axle_residual`` also hold the
-        quasi-static compliance of its modes above ``f_max_hz`` (see ``_residual``).
+        quasi-static compliance of its modes above ``f_max_hz``
+        (:func:`~wheelrail.wheelset.modal.residual_compliance`).
     """
     speed = non_negative("speed", speed, "m/s")
     positive("f_max_hz", f_max_hz, "Hz")
     if source == "model":
-        tables = [_model_modes(ws, speed, load, f_max_hz) for load in _LOADS]
+        parts = [_model_modes(ws, speed, load, f_max_hz) for load in _LOADS]
     elif source == "ema":
-        tables = [_ema_modes(ws, speed, load, f_max_hz) for load in _LOADS]
+        parts = [_ema_modes(ws, speed, load, f_max_hz) for load in _LOADS]
     else:
         raise ValueError(f"source must be 'model' or 'ema', got {source!r}")
-    res = [_residual(ws, speed, load, t, f_max_hz) for load, t in zip(_LOADS, tables, strict=True)]
-    return WheelsetGreensFunctions(ws.half_mass, tables[0], tables[1], speed, res[0], res[1])
+    (contact, u_contact), (axle, u_axle) = parts
+    return WheelsetGreensFunctions(ws.half_mass, contact, axle, speed, u_contact, u_axle)
 
 
 def _elastic(ws: Wheelset, freq_hz, speed: float, load: str) -> np.ndarray:
@@ -323,27 +322,15 @@ def _elastic(ws: Wheelset, freq_hz, speed: float, load: str) -> np.ndarray:
     )
 
 
-def _residual(ws: Wheelset, speed: float, load: str, table: ModeTable, f_max_hz: float) -> float:
-    """Quasi-static compliance (m/N) of the modes above ``f_max_hz``, missing from Eq. (2).
-
-    Well below the band edge the difference between the receptance and its modal sum is the
-    flat stiffness-line contribution of the truncated modes; its median over 10 Hz to
-    ``f_max_hz/2`` (median: robust to the narrow misfits at resonances) estimates it.  Only the
-    flexible wheelset has such modes; a table of modes is complete by definition.
-    """
-    if ws.kind != "flexible":
-        return 0.0
-    f = np.linspace(10.0, 0.5 * f_max_hz, 801)
-    return float(np.median((_elastic(ws, f, speed, load) - table.receptance(f)).real))
-
-
-def _model_modes(ws: Wheelset, speed: float, load: str, f_max_hz: float) -> ModeTable:
+def _model_modes(ws: Wheelset, speed: float, load: str, f_max_hz: float):
+    """``(table, residual)`` from the wheelset's own model; a table of modes has no residual."""
     if ws.kind == "flexible":
-        f, z, a = ws.model.modal_parameters(speed, load=load, f_max_hz=f_max_hz)
-        return ModeTable(f, z, a)
+        table = ModeTable(*ws.model.modal_parameters(speed, load=load, f_max_hz=f_max_hz))
+        f = np.linspace(10.0, 0.5 * f_max_hz, 801)
+        return table, residual_compliance(table, f, _elastic(ws, f, speed, load), f[-1])
     table = ws._table(load)
     keep = table.f_hz <= f_max_hz
-    return ModeTable(table.f_hz[keep], table.zeta[keep], table.A[keep])
+    return ModeTable(table.f_hz[keep], table.zeta[keep], table.A[keep]), 0.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -360,12 +347,16 @@ class EmaFit:
         The paper's grid the receptance was computed on, Hz.
     q2 : ndarray
         Elastic receptance on that grid (rigid part ``-1/(m_w omega^2)`` removed), m/N.
+    residual : float
+        Quasi-static compliance of the modes above the band, m/N
+        (:func:`~wheelrail.wheelset.modal.residual_compliance`).
     """
 
     modes: ModeTable
     poles: PoleEstimate
     freq_hz: np.ndarray
     q2: np.ndarray
+    residual: float
 
 
 def ema_fit(
@@ -387,13 +378,16 @@ def ema_fit(
 
     q2 = elastic(freq)
     table, poles = identify_modes(freq, q2, participation="eq5", exact=elastic)
-    return EmaFit(table, poles, freq, q2)
+    residual = residual_compliance(table, freq, q2, 0.5 * f_max_hz)
+    return EmaFit(table, poles, freq, q2, residual)
 
 
-def _ema_modes(ws: Wheelset, speed: float, load: str, f_max_hz: float) -> ModeTable:
+def _ema_modes(ws: Wheelset, speed: float, load: str, f_max_hz: float):
+    """``(table, residual)`` identified by EMA; a table of modes has no residual."""
     if ws.kind == "rigid" or (ws.kind == "modes" and len(ws._table(load)) == 0):
-        return _NO_MODES
-    return ema_fit(ws, speed, load=load, f_max_hz=f_max_hz).modes
+        return _NO_MODES, 0.0
+    fit = ema_fit(ws, speed, load=load, f_max_hz=f_max_hz)
+    return fit.modes, (fit.residual if ws.kind == "flexible" else 0.0)
 
 
 def _check_load(load: str) -> str:
