@@ -48,10 +48,11 @@ def main():
     speed = 400 / 3.6
     if args.fe:
         ws = Wheelset.paper()
-        half = ws.half_mass
-        q, t_rec = timed(lambda: wheelset_receptance(ws, grid, speed), 1)
-        q2 = q - rigid_receptance(half, grid)
-        print(f"FE receptance at 400 km/h: {grid.size} frequencies in {t_rec:.2f} s")
+        _, t_build = timed(lambda: ws.natural_frequencies(speed), 1)
+        print(f"FE model (mesh, matrices, reduction, poles at 400 km/h): {t_build:.2f} s")
+        q, t_rec = timed(lambda: wheelset_receptance(ws, grid, speed), args.repeat)
+        q2 = q - rigid_receptance(ws.half_mass, grid)
+        print(f"FE receptance at 400 km/h: {grid.size} frequencies in {t_rec * 1e3:.0f} ms")
     else:
         f, z = np.array(TABLE2_400, dtype=float).T
         # Static compliance 1e-9 m/N per mode, rising with frequency like wheel modes do.
