@@ -40,7 +40,7 @@ def staged(ws: FlexibleWheelset) -> None:
     fe = AxisymmetricFE(mesh, ws.young, ws.poisson, ws.density)
 
     def matrices():
-        fe.mass, fe.coriolis, fe.spin_softening
+        _ = fe.mass, fe.coriolis, fe.spin_softening
         for m in range(ws.orders + 1):
             fe.stiffness(m), fe.stress_stiffening(m)
 

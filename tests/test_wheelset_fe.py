@@ -105,7 +105,7 @@ def test_mesh_convergence_quick():
 
 @pytest.mark.slow
 def test_mesh_convergence_below_4khz():
-    """Default mesh (0.02 m, 2238 nodes) against one twice as fine: every natural frequency below
+    """Default mesh (0.02 m, 2244 nodes) against one twice as fine: every natural frequency below
     4 kHz of every order with modes there changes by less than 0.5 %."""
     orders = range(0, 7)
     default, fine = _frequencies(0.02, orders), _frequencies(0.01, orders)

@@ -1,4 +1,4 @@
-"""Rotating flexible wheelset: Table 2, split resonances, receptance checks (Sections 2.2, 3.2, 3.4).
+"""Rotating flexible wheelset: Table 2, split resonances, receptances (Sections 2.2, 3.2, 3.4).
 
 Run with ``-s`` to see the tables that the report quotes.
 """
@@ -9,8 +9,8 @@ import time
 
 import numpy as np
 import pytest
-
 from reference.rotor_beam import first_bending_pair
+
 from wheelrail.wheelset.flexible import FlexibleWheelset
 from wheelrail.wheelset.rotating import order_poles, receptance_from_poles
 
@@ -35,7 +35,7 @@ def ws():
     with pytest.MonkeyPatch.context() as mp:
         mp.setenv("WHEELRAIL_CACHE_DIR", "off")
         model = FlexibleWheelset.paper()
-        model._model  # build now, without touching the shared cache
+        model.mesh  # noqa: B018 - build now, without touching the shared cache
     return model
 
 
@@ -166,19 +166,33 @@ def test_rotor_beam_reference_agrees_on_the_first_bending_pair(ws):
 
 
 @pytest.mark.slow
-def test_order_convergence_10_vs_14(ws):
+def test_order_convergence_10_vs_14():
+    """Orders 11..14 add to Q^W only a frequency-independent real flexibility: the quasi-static
+    compliance of higher orders under a point load (which grows without bound with M, like the
+    local deformation under a point force; the Hertzian contact spring stands for it in the
+    interaction model). The dynamic part converges at M = 10; Q^O (m = +-1 only) does not
+    depend on M at all."""
     with pytest.MonkeyPatch.context() as mp:
         mp.setenv("WHEELRAIL_CACHE_DIR", "off")
         ws14 = FlexibleWheelset(orders=14)
-        f = np.arange(10.0, 4000.0, 2.0)
-        for load in ("contact", "axle"):
-            q10, q14 = ws.receptance(f, 400 * KMH, load), ws14.receptance(f, 400 * KMH, load)
-            rel = np.abs(q10 - q14) / np.abs(q14)
-            print(
-                f"\n{load}: M = 10 vs 14, |dQ|/|Q|: median {np.median(rel):.2e}, "
-                f"95th percentile {np.percentile(rel, 95):.2e}, max {rel.max():.2e}"
-            )
-            assert np.percentile(rel, 95) < 0.02
+        ws14.mesh  # noqa: B018 - build now
+    omega = 400 * KMH / ws14.radius
+    rig = {"contact": float(ws14._model["rigid"][0]), "axle": float(ws14._model["rigid"][1])}
+    f = np.arange(10.0, 4000.0, 2.0)
+    q = {}
+    for M in (10, 14):
+        sets = [s for m in range(M + 1) for s in order_poles(ws14._order(m), m, omega, 0.002, True)]
+        q[M] = {k: receptance_from_poles(sets, rig, omega, f, k) for k in ("contact", "axle")}
+    d = q[14]["contact"] - q[10]["contact"]
+    scale = np.median(np.abs(q[14]["contact"]))
+    dyn = np.max(np.abs(d - d.mean()))
+    print(f"\nM = 10 -> 14 at 400 km/h: Q^W changes by a constant {d.mean():.3e} m/N "
+          f"({100 * d.mean().real / scale:.1f} % of the median |Q^W| {scale:.2e}); the rest "
+          f"varies by at most {dyn:.2e} m/N ({100 * dyn / scale:.2f} %); Q^O change "
+          f"{np.max(np.abs(q[14]['axle'] - q[10]['axle'])):.1e}")
+    assert d.mean().real > 0 and abs(d.mean().imag) < 1e-2 * d.mean().real
+    assert dyn < 5e-3 * scale
+    assert np.max(np.abs(q[14]["axle"] - q[10]["axle"])) == 0.0
 
 
 @pytest.mark.parametrize(

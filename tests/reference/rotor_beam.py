@@ -117,7 +117,8 @@ def first_bending_pair(
     hub = _props(_ccw([(g.seat_radius, hub0), (g.hub_outer_radius, hub0), (g.hub_outer_radius, w0),
                        (ri, w0), (ri, w1), (g.hub_outer_radius, w1), (g.hub_outer_radius, hub1),
                        (g.seat_radius, hub1)]), density)
-    rigid = [hub] + [g.part_mass_properties(f"disc{k}", density) for k in range(len(g.brake_disc_y))]
+    discs = [g.part_mass_properties(f"disc{k}", density) for k in range(len(g.brake_disc_y))]
+    rigid = [hub, *discs]
     if not web_plate:
         rigid = [g.part_mass_properties("wheel", density)] + rigid[1:]
     ys = set()

@@ -110,10 +110,9 @@ class AxisymmetricFE:
         det = J[..., 0, 0] * J[..., 1, 1] - J[..., 0, 1] * J[..., 1, 0]
         if np.any(det <= 0):
             raise ValueError("mesh has inverted or degenerate triangles")
-        Jinv = np.stack(
-            [np.stack([J[..., 1, 1], -J[..., 0, 1]], -1), np.stack([-J[..., 1, 0], J[..., 0, 0]], -1)],
-            -2,
-        ) / det[..., None, None]
+        row0 = np.stack([J[..., 1, 1], -J[..., 0, 1]], -1)
+        row1 = np.stack([-J[..., 1, 0], J[..., 0, 0]], -1)
+        Jinv = np.stack([row0, row1], -2) / det[..., None, None]
         grad = np.einsum("qaj,eqji->eqai", dN, Jinv)  # (e, q, 6, [d/dr, d/dy])
         self._N = N
         self._dr, self._dy = grad[..., 0], grad[..., 1]
@@ -234,7 +233,7 @@ class AxisymmetricFE:
 
     @cached_property
     def coriolis(self) -> sp.csr_matrix:
-        """Real symmetric ``S`` (kg) with MODEL.md's Coriolis matrix ``G = -i*S`` for order ``+m``."""
+        """Real symmetric ``S`` (kg); the Coriolis matrix is ``G = -i*S`` for order ``+m``."""
         return self._component_matrix([(0, 1), (1, 0)])
 
     @cached_property
@@ -333,8 +332,8 @@ class AxisymmetricFE:
         """Unit vertical force on the journal ring, orders ``m = +-1`` in folded variables.
 
         A vertical force spread uniformly round the journal is ``cos(theta) e_r - sin(theta)
-        e_theta`` per ``2*pi``; its ``m = +-1`` parts are ``(1/2, +-i/2, 0)``, i.e. ``(1/2, 1/2, 0)``
-        in ``(U_r, V_theta, U_y)`` for both signs.
+        e_theta`` per ``2*pi``; its ``m = +-1`` parts are ``(1/2, +-i/2, 0)``, i.e.
+        ``(1/2, 1/2, 0)`` in ``(U_r, V_theta, U_y)`` for both signs.
         """
         f = np.zeros(self.n_dofs)
         f[3 * self.mesh.journal_node : 3 * self.mesh.journal_node + 2] = 0.5

@@ -225,6 +225,8 @@ class FlexibleWheelset:
             keep = ps.physical() & (p.real > 0) & (p.real <= 2 * np.pi * f_max_hz)
             for j in np.flatnonzero(keep):
                 c = twice * ps.residues[load][j] if load else 0.0
+                if load and c == 0.0:
+                    continue  # an order this load does not excite (the axle box: only m = +-1)
                 out.append((ps.order, p[j], c))
         out.sort(key=lambda x: x[1].real)
         return out

@@ -27,18 +27,37 @@ up to rounding.
 How the defaults were chosen
 ----------------------------
 The paper gives only the mass (1105.2 kg), the rolling radius (0.43 m) and the mesh picture
-(Fig. 3) of its wheelset. Dimensions were set to typical CRH380 trailer values (860 mm wheel,
-Ø200 mm wheel seat, Ø130 mm journals at ±1.0 m, 135 mm rim, 28 mm web, hollow axle with a Ø60 mm
-bore), then the axle body, the hub and the rim thickness were adjusted so that the mass is
-1105.2 kg and the first bending frequency (m = 1) matches Table 2; the web thickness and rim section
-then set the wheel's radial (m = 2, 3, 4) modes. The result, from ``FlexibleWheelset.paper()``
-(default mesh, see ``tests/test_wheelset_rotating.py``):
+(Fig. 3) of its wheelset. Start: typical CRH380 values (860 mm wheel, 135 mm rim, 28 mm web,
+Ø200 mm seat, Ø180 mm body, Ø130 mm journals with the axle-box load at ±1.0 m, hollow axle).
+That wheelset (1001 kg) had its first bending mode at 95 Hz and its rim-radial modes 10 % low.
+Then, in this order, with the FE model at rest:
 
-=====  ==========  ===========  ==========
- m     paper (Hz)  ours (Hz)    difference
-=====  ==========  ===========  ==========
- see :data:`TABLE2_COMPARISON` (filled from the run documented in the module's tests)
-=====  ==========  ===========  ==========
+1. the web: 38 mm (the equivalent uniform thickness of a web that tapers from about 45 mm at
+   the hub and rim to 28 mm in the middle) brought the m = 2, 3, 4 radial and the m = 0 modes and
+   the second m = 1 mode (351.5 Hz) to within 4 % of Table 2;
+2. the axle: Ø200 mm body and Ø220 mm wheel seat raised the first bending mode to 119 Hz;
+3. the journals: a longer overhang (journal from 0.89 to 1.15 m, axle-box load at 1.0 m) brought
+   the axle's higher bending modes (899.5 and 1504 Hz in Table 2, 1080 and 1775 Hz before) down
+   without moving the first;
+4. the bore (Ø83 mm) sets the total mass: 1104.8 kg (-0.04 %).
+
+Result (``FlexibleWheelset.paper()``, default mesh of 2244 nodes; each Table 2 mode matched to
+the nearest natural frequency of the same order; ``tests/test_wheelset_rotating.py``):
+
+==  ==========  =========  ==========
+m   paper (Hz)  ours (Hz)  difference
+==  ==========  =========  ==========
+1   119.0       119.0      +0.0 %
+1   351.5       345.9      -1.6 %
+1   899.5       898.0      -0.2 %
+1   1504        1513.0     +0.6 %
+2   2154        2139.9     -0.7 %
+2   2515        2416.7     -3.9 %
+3   2825        2903.9     +2.8 %
+0   3291        3290.3     -0.0 %
+4   3547        3676.8     +3.7 %
+1   3797        3766.4     -0.8 %
+==  ==========  =========  ==========
 """
 
 from __future__ import annotations
@@ -177,7 +196,8 @@ class WheelsetGeometry:
             raise ValueError(
                 "axial order must be hub end (hub_y + hub_width/2 = "
                 f"{seat_end:.4f}) < journal_start_y ({self.journal_start_y}) < journal_load_y "
-                f"({self.journal_load_y}) < axle_end_y ({self.axle_end_y}); fix the overlapping parts"
+                f"({self.journal_load_y}) < axle_end_y ({self.axle_end_y}); "
+                "fix the overlapping parts"
             )
 
     def _check_wheel(self) -> None:
@@ -235,7 +255,9 @@ class WheelsetGeometry:
         spans.sort()
         for (a0, a1), (b0, _) in zip(spans, spans[1:], strict=False):
             if b0 < a1:
-                raise ValueError(f"brake discs overlap ([{a0}, {a1}] and from {b0}); space them out")
+                raise ValueError(
+                    f"brake discs overlap ([{a0}, {a1}] and from {b0}); space them out"
+                )
         if self.brake_disc_y and not (
             self.body_radius < self.brake_disc_hub_radius < self.brake_disc_outer_radius
         ):
@@ -297,8 +319,9 @@ class WheelsetGeometry:
             y1 = y + self.brake_disc_hub_width / 2
             t0 = max(0.0, y - self.brake_disc_thickness / 2)
             t1 = y + self.brake_disc_thickness / 2
-            disc = [(self.body_radius, y0), (self.body_radius, y1), (self.brake_disc_hub_radius, y1),
-                    (self.brake_disc_hub_radius, t1), (self.brake_disc_outer_radius, t1),
+            disc = [(self.body_radius, y0), (self.body_radius, y1),
+                    (self.brake_disc_hub_radius, y1), (self.brake_disc_hub_radius, t1),
+                    (self.brake_disc_outer_radius, t1),
                     (self.brake_disc_outer_radius, t0), (self.brake_disc_hub_radius, t0),
                     (self.brake_disc_hub_radius, y0)]
             parts[f"disc{k}"] = _ccw(np.array(_dedupe(disc)))
@@ -365,8 +388,9 @@ class WheelsetGeometry:
 def polygon_moment(poly: np.ndarray, p: int, q: int) -> float:
     """Exact ``∫∫ r^p y^q dr dy`` over a simple polygon (vertices ``(r, y)``, counter-clockwise).
 
-    Green's theorem turns it into ``∮ r^(p+1)/(p+1) y^q dy``; on each straight edge the integrand is
-    a polynomial of degree ``p + q + 1`` in the edge parameter, integrated exactly by Gauss-Legendre.
+    Green's theorem turns it into ``∮ r^(p+1)/(p+1) y^q dy``; on each straight edge the integrand
+    is a polynomial of degree ``p + q + 1`` in the edge parameter, integrated exactly by
+    Gauss-Legendre.
     """
     a = np.asarray(poly, dtype=float)
     b = np.roll(a, -1, axis=0)

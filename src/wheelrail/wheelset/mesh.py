@@ -85,7 +85,9 @@ def mesh_wheelset(geometry: WheelsetGeometry, size: float) -> Mesh:
         tags, coords, _ = gmsh.model.mesh.getNodes()
         etypes, _, enodes = gmsh.model.mesh.getElements(2)
         if list(etypes) != [9]:
-            raise RuntimeError(f"gmsh returned element types {list(etypes)}, expected 6-node triangles")
+            raise RuntimeError(
+                f"gmsh returned element types {list(etypes)}, expected 6-node triangles"
+            )
         conn_tags = np.asarray(enodes[0], dtype=np.int64).reshape(-1, 6)
     finally:
         gmsh.finalize()

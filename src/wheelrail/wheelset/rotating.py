@@ -65,8 +65,8 @@ def reduce_order(fe: AxisymmetricFE, m: int, f_cut_hz: float) -> dict[str, np.nd
     Returns
     -------
     dict of ndarray
-        ``lam`` (k,) Ritz eigenvalues (rad^2/s^2); ``S``, ``Mp``, ``Ksig`` (k, k) projected Coriolis,
-        spin-softening and stress-stiffening (per (rad/s)^2) matrices; ``fc``, ``fo`` (k,)
+        ``lam`` (k,) Ritz eigenvalues (rad^2/s^2); ``S``, ``Mp``, ``Ksig`` (k, k) projected
+        Coriolis, spin-softening and stress-stiffening (per (rad/s)^2) matrices; ``fc``, ``fo`` (k,)
         projected contact and axle loads; ``ec`` (k,) contact response row; ``spin`` (k,) the
         ``m = 0`` spin coupling ``Phi^T S phi_spin`` (zeros otherwise); ``rigid_c`` scalar: the
         contact response-times-load factor of the ``m = 1`` translation (zero otherwise);
@@ -129,7 +129,7 @@ def reduce_order(fe: AxisymmetricFE, m: int, f_cut_hz: float) -> dict[str, np.nd
 
 
 def _rigid_field(fe: AxisymmetricFE, P: sp.csc_matrix, m: int) -> np.ndarray | None:
-    """Exact rigid field of order ``m`` in free dofs: the ``m = 0`` spin, the ``m = 1`` translation."""
+    """Exact rigid field of order ``m`` in free dofs: ``m = 0`` spin, ``m = 1`` translation."""
     full = np.zeros(fe.n_dofs)
     if m == 0:
         full[1::3] = fe.mesh.nodes[:, 0]
