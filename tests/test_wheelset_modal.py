@@ -183,7 +183,7 @@ def test_mode_table_validation(kwargs, field):
 def test_mode_table_is_immutable(table):
     with pytest.raises(ValueError):
         table.f_hz[0] = 1.0
-    assert ModeTable.from_rows(table.rows()).rows() == table.rows()
+    assert ModeTable.from_rows(table.rows()).rows() == table.rows() == list(table)
     with pytest.raises(ValueError, match="order"):
         table.greens_function(0.1, order=3)
 

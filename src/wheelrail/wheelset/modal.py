@@ -94,6 +94,10 @@ class ModeTable:
     def __len__(self) -> int:
         return int(self.f_hz.size)
 
+    def __iter__(self):
+        """Iterate over ``(f_hz, zeta, A)`` rows, so a table unpacks like a list of modes."""
+        return iter(self.rows())
+
     def __repr__(self) -> str:
         if not len(self):
             return "ModeTable(no modes)"
