@@ -45,6 +45,14 @@ class _FloquetTrack:
         self.kGA = track.rail.shear_stiffness
         L = track.sleeper_spacing
         self.C = _state_matrix(track, omega)
+        # expm(C*l) = V exp(lambda*l) V^-1 from one eigendecomposition per frequency; where that
+        # basis is ill-conditioned (omega = 0 is defective, or the Timoshenko cut-off) expm is used.
+        lam, vec = np.linalg.eig(self.C)
+        with np.errstate(all="ignore"):
+            good = np.linalg.cond(vec) < 1e8
+        self._lam, self._vec, self._good = lam, vec, good
+        self._vec_inv = np.where(good[:, None, None], np.linalg.inv(np.where(
+            good[:, None, None], vec, np.eye(4))), 0.0)
         # Spring positions within the cell [-L/2, L/2), measured from its left edge.
         self.springs = np.sort(track.pad.offsets) + 0.5 * L
         self.s = track.pad.support_stiffness(omega)
@@ -61,7 +69,11 @@ class _FloquetTrack:
     def segment(self, length) -> np.ndarray:
         """``expm(C*length)`` for every frequency; ``length`` scalar or per-frequency array."""
         length = np.broadcast_to(np.asarray(length, dtype=float), self.omega.shape)
-        return expm(self.C * length[..., None, None])
+        out = (self._vec * np.exp(self._lam * length[:, None])[:, None, :]) @ self._vec_inv
+        bad = ~self._good
+        if np.any(bad):
+            out[bad] = expm(self.C[bad] * length[bad, None, None])
+        return out
 
     def propagate(self, y: np.ndarray, start, stop) -> np.ndarray:
         """Carry state(s) ``y (..., 4, k)`` from ``start`` to ``stop`` within one cell (m from its left edge).

@@ -1,0 +1,269 @@
+"""Time-domain moving Green's function of the rail ``G^R(x', p, tau)`` (paper Eq. 1, MODEL.md 1.6).
+
+Eq. (1) transforms over the load frequency with the load position ``p`` held fixed, so
+
+    G^R(x', p, tau) = sum_j exp(-2*pi*i*j*p/L) g_j(x', tau),
+    g_j(x', tau)    = int Q_j(x', f) exp(2*pi*i*f*tau) df   over |f| <= f_max.
+
+Meaning: the displacement at ``p + x'`` at time ``tau`` due to a unit impulse (1 N s) applied at
+``p - c*tau`` at time 0; ``p`` is where the moving frame is when the response is *observed*.
+With this definition the paper's Eq. (7) holds as printed.
+
+Storage and evaluation.  Only the harmonics ``g_j`` are stored (for ``0 <= tau < 1/(2*df)``, on
+a grid ``oversample`` times finer than ``1/(2*f_max)`` by zero padding the spectrum), together
+with the ``Q_j(x', f >= 0)`` they came from.  Between samples ``g_j`` is interpolated by Keys'
+cubic convolution (fourth-order accurate), which at the default oversampling of 4 is exact to
+about 1e-4 of the peak for content at ``f_max``.  The frequency range is truncated with a
+rectangular window as in the paper, so ``G^R`` carries a small Gibbs ripple around its jump at
+``tau = 0`` (the shear-wave step of a Timoshenko rail, ``1/(2*sqrt(rhoA*kGA))``); the causal
+model is zero for ``tau < 0``, which :meth:`RailGreensFunction.__call__` returns there.
+
+Second route (:func:`moving_point_impulse_response`): an impulse has no duration, so
+``G^R(x', p, tau) = g_stat(x = p + x', xi = p - c*tau, tau)``, the stationary impulse response
+(inverse transform of the exact transfer-matrix receptance) sampled along the moving point.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .. import cache
+from .._validate import finite_array, non_negative, positive
+from .moving import Quadrature, check_speed, moving_harmonics
+from .params import Track
+from .stationary import _FloquetTrack
+
+_SCHEMA = 1  # bump when the meaning or layout of the cached table changes
+
+
+@dataclass(frozen=True, eq=False)
+class RailGreensFunction:
+    """``G^R(x', p, tau)`` of the module docstring, for a fixed set of offsets ``x'``.
+
+    Build it with :func:`rail_greens_function`.  Units: m/(N s); positions in m, times in s.
+    """
+
+    track: Track
+    speed: float
+    offsets: tuple[float, ...]
+    f_max_hz: float
+    df_hz: float
+    harmonics: int
+    tau_step: float
+    g: np.ndarray = field(repr=False)  # (n_harmonics, n_offsets, n_tau) complex, tau = k*tau_step
+    q: np.ndarray = field(repr=False)  # (n_freq, n_harmonics, n_offsets) complex, f = k*df >= 0
+
+    @property
+    def tau_max(self) -> float:
+        """Longest delay held, s (half the period ``1/df`` of the discrete transform)."""
+        return 0.5 / self.df_hz
+
+    @property
+    def js(self) -> np.ndarray:
+        """The harmonic indices ``j``."""
+        return np.arange(-self.harmonics, self.harmonics + 1)
+
+    @property
+    def freq_hz(self) -> np.ndarray:
+        """Frequencies of :attr:`q`, Hz."""
+        return np.arange(self.q.shape[0]) * self.df_hz
+
+    def offset_index(self, offset: float) -> int:
+        """Index of ``offset`` among :attr:`offsets` (ValueError if it was not computed)."""
+        hits = np.flatnonzero(np.abs(np.asarray(self.offsets) - offset) < 1e-9)
+        if len(hits) == 0:
+            raise ValueError(
+                f"offset {offset} m was not computed; this Green's function has offsets "
+                f"{self.offsets}: pass it in `offsets` when building it"
+            )
+        return int(hits[0])
+
+    def phases(self, load_position) -> np.ndarray:
+        """``exp(-2*pi*i*j*p/L)`` for every harmonic, shape ``p.shape + (n_harmonics,)``."""
+        p = np.asarray(load_position, dtype=float)[..., None]
+        return np.exp(-2j * np.pi * self.js * p / self.track.sleeper_spacing)
+
+    def harmonic(self, offset: float, tau) -> np.ndarray:
+        """``g_j(x', tau)`` for every harmonic, shape ``tau.shape + (n_harmonics,)``; 0 for tau < 0."""
+        tau = finite_array("tau", tau, "s")
+        if np.any(tau > self.tau_max):
+            raise ValueError(
+                f"tau up to {tau.max():.4g} s requested but the frequency step df_hz = "
+                f"{self.df_hz} resolves only {self.tau_max:.4g} s; use df_hz <= "
+                f"{0.5 / tau.max():.4g}"
+            )
+        table = self.g[:, self.offset_index(offset), :]
+        out = _keys_cubic(table, tau / self.tau_step)
+        return np.where((tau < 0)[..., None], 0.0, out)
+
+    def __call__(self, offset: float, load_position, tau) -> np.ndarray:
+        """``G^R(x', p, tau)``, m/(N s); ``load_position`` and ``tau`` broadcast."""
+        tau = np.asarray(tau, dtype=float)
+        p = np.asarray(load_position, dtype=float)
+        tau, p = np.broadcast_arrays(tau, p)
+        return np.real(np.sum(self.harmonic(offset, tau) * self.phases(p), axis=-1))
+
+    def static(self, offset: float, load_position) -> np.ndarray:
+        """``Q(x', p, 0)``: deflection per newton of a constant load moving at ``speed``, m/N."""
+        q0 = self.q[0, :, self.offset_index(offset)]
+        return np.real(self.phases(load_position) @ q0)
+
+    def receptance(self, offset: float, load_position) -> np.ndarray:
+        """``Q(x', p, f)`` on :attr:`freq_hz` (f >= 0), m/N."""
+        return self.q[:, :, self.offset_index(offset)] @ self.phases(load_position)
+
+    def check_time_step(self, dt: float) -> float:
+        """Refuse a solver time step that cannot represent the content up to ``f_max_hz``."""
+        dt = positive("dt", dt, "s")
+        if dt > 0.5 / self.f_max_hz:
+            raise ValueError(
+                f"dt = {dt} s cannot resolve the rail Green's function up to f_max_hz = "
+                f"{self.f_max_hz} Hz; use dt <= {0.5 / self.f_max_hz:.4g} s"
+            )
+        return dt
+
+
+def rail_greens_function(
+    track: Track,
+    speed: float,
+    offsets=(0.0,),
+    *,
+    f_max_hz: float = 4000.0,
+    df_hz: float = 0.5,
+    harmonics: int = 15,
+    duration: float | None = None,
+    oversample: int = 4,
+    quadrature: Quadrature | None = None,
+) -> RailGreensFunction:
+    """Compute (or load from the cache) the rail's time-domain moving Green's function.
+
+    Parameters
+    ----------
+    track : the track
+    speed : train speed c, m/s (0 allowed: the stationary impulse response at a fixed point)
+    offsets : the offsets ``x'`` (m) needed, e.g. ``a_k - a_j`` for every pair of wheelsets
+    f_max_hz : highest load frequency, Hz (the paper: 4000)
+    df_hz : frequency step, Hz (the paper: 0.5); the Green's function is held for
+        ``tau < 1/(2*df_hz)``
+    harmonics : J, harmonics ``j = -J..J`` of the load position (the paper: 15)
+    duration : longest delay the caller needs, s; refused if ``df_hz`` cannot resolve it
+    oversample : time samples per ``1/(2*f_max_hz)``
+    quadrature : wavenumber quadrature for the ``Q_j``
+    """
+    speed = non_negative("speed", speed, "m/s")
+    check_speed(track, speed)
+    f_max_hz = positive("f_max_hz", f_max_hz, "Hz")
+    df_hz = positive("df_hz", df_hz, "Hz")
+    n_pos = f_max_hz / df_hz
+    if abs(n_pos - round(n_pos)) > 1e-6 or n_pos < 16:
+        raise ValueError(
+            f"f_max_hz/df_hz = {n_pos:.6g} must be a whole number >= 16; choose df_hz to divide "
+            f"f_max_hz = {f_max_hz}"
+        )
+    if duration is not None and positive("duration", duration, "s") > 0.5 / df_hz:
+        raise ValueError(
+            f"df_hz = {df_hz} Hz resolves delays up to {0.5 / df_hz:.4g} s only, but duration = "
+            f"{duration} s was requested; use df_hz <= {0.5 / duration:.4g}"
+        )
+    if int(harmonics) != harmonics or harmonics < 0:
+        raise ValueError(f"harmonics must be a whole number >= 0, got {harmonics!r}")
+    if int(oversample) != oversample or oversample < 1:
+        raise ValueError(f"oversample must be a whole number >= 1, got {oversample!r}")
+    offsets = tuple(float(x) for x in finite_array("offsets", np.atleast_1d(offsets), "m"))
+    quad = quadrature or Quadrature()
+    inputs = {
+        "schema": _SCHEMA,
+        "track": track.to_dict(),
+        "speed": speed,
+        "offsets": offsets,
+        "f_max_hz": f_max_hz,
+        "df_hz": df_hz,
+        "harmonics": int(harmonics),
+        "oversample": int(oversample),
+        "quadrature": quad.__dict__,
+    }
+
+    def compute():
+        freq = np.arange(int(round(n_pos)) + 1) * df_hz
+        q = moving_harmonics(track, speed, 2 * np.pi * freq, offsets, int(harmonics), quad)
+        return {"q": q, "g": _harmonics_in_time(q, df_hz, int(oversample))}
+
+    table = cache.cached_arrays("rail-greens", inputs, compute)
+    return RailGreensFunction(
+        track=track,
+        speed=speed,
+        offsets=offsets,
+        f_max_hz=f_max_hz,
+        df_hz=df_hz,
+        harmonics=int(harmonics),
+        tau_step=1.0 / (2.0 * f_max_hz * oversample),
+        g=table["g"],
+        q=table["q"],
+    )
+
+
+def _harmonics_in_time(q: np.ndarray, df_hz: float, oversample: int) -> np.ndarray:
+    """``g_j(x', tau_k)`` for ``0 <= tau_k < 1/(2 df)`` from ``Q_j(x', f >= 0)`` (rectangular window).
+
+    Negative frequencies from the reality condition ``Q_j(-f) = conj(Q_{-j}(f))``.
+    """
+    n_pos = q.shape[0] - 1
+    n_fft = 2 * n_pos * oversample
+    spec = np.zeros((n_fft,) + q.shape[1:], dtype=complex)
+    spec[: n_pos + 1] = q
+    spec[n_fft - n_pos :] = np.conj(q[1:, ::-1, :])[::-1]
+    g = np.fft.ifft(spec, axis=0) * (n_fft * df_hz)
+    keep = n_fft // 2
+    return np.ascontiguousarray(np.moveaxis(g[:keep], 0, -1))
+
+
+def _keys_cubic(table: np.ndarray, position: np.ndarray) -> np.ndarray:
+    """Keys' cubic convolution of rows of ``table (n_h, n)`` at fractional sample ``position``.
+
+    Returns shape ``position.shape + (n_h,)``; positions below 0 or beyond the table use the end
+    samples (the caller masks them).
+    """
+    n = table.shape[-1]
+    pos = np.clip(position, 0.0, n - 1.0)
+    i = np.clip(np.floor(pos).astype(int), 0, n - 2)
+    t = (pos - i)[..., None]
+    idx = np.clip(i[..., None] + np.arange(-1, 3), 0, n - 1)
+    pts = np.moveaxis(table[:, idx], 0, -1)  # (..., 4, n_h)
+    w = np.stack(
+        [
+            ((-0.5 * t + 1.0) * t - 0.5) * t,
+            (1.5 * t - 2.5) * t * t + 1.0,
+            ((-1.5 * t + 2.0) * t + 0.5) * t,
+            (0.5 * t - 0.5) * t * t,
+        ],
+        axis=-2,
+    )  # (..., 4, 1)
+    return np.sum(w * pts, axis=-2)
+
+
+def moving_point_impulse_response(
+    track: Track, speed: float, offset: float, load_position: float, tau,
+    *, f_max_hz: float = 4000.0, df_hz: float = 0.5,
+) -> np.ndarray:
+    """Second route to ``G^R``: ``g_stat(p + x', p - c*tau, tau)`` (m/(N s)).
+
+    The stationary receptance (exact, transfer matrices) between the observation point and the
+    point where the impulse acted, transformed to time over ``|f| <= f_max_hz`` with step
+    ``df_hz`` (the same rectangular window as :func:`rail_greens_function`).
+    """
+    tau = np.atleast_1d(finite_array("tau", tau, "s"))
+    freq = np.arange(int(round(f_max_hz / df_hz)) + 1) * df_hz
+    omega = 2 * np.pi * freq
+    floquet = _FloquetTrack(track, omega)
+    weight = np.full(freq.shape, 2.0 * df_hz)
+    weight[0] = df_hz  # f = 0 counted once; +-f_max both inside the window
+    out = np.empty(tau.shape)
+    x = load_position + offset
+    for i, t in enumerate(tau):
+        r = floquet.receptance(x, load_position - speed * t)
+        # R(-f) = conj(R(f)): the two halves of the spectrum add to twice the real part.
+        out[i] = np.sum(weight * np.real(r * np.exp(2j * math.pi * freq * t)))
+    return out

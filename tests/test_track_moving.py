@@ -1,0 +1,110 @@
+"""Moving-load harmonics Q_j (MODEL.md 1.4, 1.5): limits, symmetry, convergence, Fig. 4."""
+
+import numpy as np
+import pytest
+
+import wheelrail as wr
+from wheelrail.track.moving import Quadrature, moving_harmonics, moving_receptance
+from wheelrail.track.stationary import stationary_receptance
+
+TRACK = wr.Track.paper()
+C400 = 400 / 3.6
+F = np.array([10.0, 100.0, 186.5, 500.0, 945.0, 1500.0, 2500.0, 4000.0])
+
+
+@pytest.mark.parametrize("p, x", [(0.325, 0.0), (0.0, 0.0), (0.2, 1.0), (0.325, -2.5)])
+def test_moving_formulation_at_rest_is_the_stationary_receptance(p, x):
+    # The moving formulation (lattice sums, wavenumber quadrature, Fourier series in p) at
+    # c = 0 against the exact transfer matrices: an independent route to the same number.
+    stationary = wr.track_receptance(TRACK, F, load_position=p, offset=x)
+    moving = moving_receptance(TRACK, 0.0, 2 * np.pi * F, x, p, harmonics=25)
+    assert np.max(np.abs(moving / stationary - 1)) < 1e-3
+
+
+@pytest.mark.parametrize("p", [0.325, 0.0])
+def test_slow_load_point_receptance_is_continuous(p):
+    stationary = wr.track_receptance(TRACK, F, load_position=p)
+    moving = wr.track_receptance(TRACK, F, speed=0.1, load_position=p, harmonics=25)
+    assert np.max(np.abs(moving / stationary - 1)) < 1e-3
+
+
+def test_slow_load_transfer_receptance_follows_first_order_perturbation():
+    # For a slow load, Q = R(x, p) - i c d2R/(dOmega dxi) + O(c^2) (expand the Duhamel integral
+    # of the stationary impulse response along the load path to first order in c).  Near the
+    # pinned-pinned resonance this first-order term is already 0.5 % at 0.1 m/s for a transfer
+    # receptance (it vanishes at a point receptance by symmetry), so the check is against it.
+    p, x, c = 0.2, 1.0, 0.1
+    w = 2 * np.pi * np.array([600.0, 940.0, 945.0, 950.0, 2000.0])
+    h, dw = 1e-4, 1e-2
+
+    def r(ww, xi):
+        return stationary_receptance(TRACK, ww, p + x, xi)
+
+    d2 = (r(w + dw, p + h) - r(w - dw, p + h) - r(w + dw, p - h) + r(w - dw, p - h)) / (4 * h * dw)
+    predicted = r(w, p) - 1j * c * d2
+    moving = moving_receptance(TRACK, c, w, x, p, harmonics=25)
+    assert np.max(np.abs(moving / r(w, p) - 1)) > 2e-3  # the effect is really there
+    assert np.max(np.abs(moving / predicted - 1)) < 5e-4
+
+
+def test_reality_condition():
+    # Q_j(x', -Omega) = conj(Q_-j(x', Omega)), each side computed on its own.
+    w = 2 * np.pi * np.array([37.0, 860.0, 3100.0])
+    plus = moving_harmonics(TRACK, C400, w, (0.0, 5.0), harmonics=8)
+    minus = moving_harmonics(TRACK, C400, -w, (0.0, 5.0), harmonics=8)
+    scale = np.abs(plus[:, 8, :]).max()
+    assert np.max(np.abs(minus - np.conj(plus[:, ::-1, :]))) < 1e-8 * scale
+
+
+def test_zero_frequency_is_real_and_the_limit_of_small_frequencies():
+    q = wr.track_receptance(TRACK, [0.0, 0.01], speed=C400)
+    assert abs(q[0].imag) < 1e-9 * abs(q[0])
+    assert np.isclose(q[0], q[1], rtol=1e-5)
+
+
+def test_convergence_in_harmonics_and_quadrature():
+    w = 2 * np.pi * F
+    ref = moving_harmonics(TRACK, C400, w, (0.0, 5.0), harmonics=25,
+                           quadrature=Quadrature(rtol=1e-8, panel_width=1.0))
+    j15 = moving_harmonics(TRACK, C400, w, (0.0, 5.0), harmonics=15)
+    coarse = moving_harmonics(TRACK, C400, w, (0.0, 5.0), harmonics=25,
+                              quadrature=Quadrature(rtol=1e-4))
+    js15, js25 = np.arange(-15, 16), np.arange(-25, 26)
+    for p in (0.0, 0.325):
+        q_ref = np.einsum("fjx,j->fx", ref, np.exp(-2j * np.pi * js25 * p / 0.65))
+        q15 = np.einsum("fjx,j->fx", j15, np.exp(-2j * np.pi * js15 * p / 0.65))
+        qc = np.einsum("fjx,j->fx", coarse, np.exp(-2j * np.pi * js25 * p / 0.65))
+        # errors relative to the driving-point receptance at each frequency (the quadrature's
+        # tolerance is defined that way; the 5 m transfer is far smaller at low frequency)
+        scale = np.abs(q_ref[:, 0])[:, None]
+        assert np.max(np.abs(q15 - q_ref) / scale) < 1e-3
+        assert np.max(np.abs(qc - q_ref) / scale) < 1e-5
+
+
+def test_bad_speed_is_refused():
+    with pytest.raises(ValueError, match="speed"):
+        wr.track_receptance(TRACK, [100.0], speed=-1.0)
+    with pytest.raises(ValueError, match="shear-wave speed"):
+        wr.track_receptance(TRACK, [100.0], speed=3000.0)
+    with pytest.raises(ValueError, match="freq_hz"):
+        wr.track_receptance(TRACK, [np.nan])
+
+
+@pytest.mark.slow
+def test_fig4_pinned_pinned_peak_splits_at_400_kmh():
+    f = np.arange(100.0, 1200.0, 2.0)
+    moving = np.abs(wr.track_receptance(TRACK, f, speed=C400))
+    still = np.abs(wr.track_receptance(TRACK, f))
+    hi = (f > 750) & (f < 1150)
+    fh, mh = f[hi], moving[hi]
+    peaks = fh[1:-1][(mh[1:-1] > mh[:-2]) & (mh[1:-1] > mh[2:])]
+    lower = peaks[(peaks > 800) & (peaks < 930)]
+    upper = peaks[(peaks > 960) & (peaks < 1100)]
+    # paper: about 858 and 1028 Hz
+    assert len(lower) and len(upper)
+    assert abs(lower[np.argmin(abs(lower - 858))] - 858) < 25
+    assert abs(upper[np.argmin(abs(upper - 1028))] - 1028) < 25
+    # rail-on-pad peak: lower and flatter than the stationary one
+    lo = f < 400
+    assert f[lo][np.argmax(moving[lo])] < f[lo][np.argmax(still[lo])]
+    assert moving[lo].max() < still[lo].max()
