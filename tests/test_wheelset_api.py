@@ -75,6 +75,7 @@ def test_ema_route_recovers_table():
         (lambda: wheelset_receptance(Wheelset.rigid(), 10.0, 0.0, load="box"), "load"),
         (lambda: wheelset_greens_functions(Wheelset.rigid(), 0.0, source="fft"), "source"),
         (lambda: Wheelset.from_dict({"kind": "wooden"}), "kind"),
+        (lambda: Wheelset(kind="flexible"), "model"),
     ],
 )
 def test_bad_input_names_the_field(call, field):
@@ -235,9 +236,27 @@ def test_flexible_path_with_stand_in():
     t = np.linspace(0, 0.05, 801)
     g_model, g_ema = model.contact(t) - t / ws.half_mass, ema.contact(t) - t / ws.half_mass
     assert np.max(np.abs(g_model - g_ema)) < 0.03 * np.max(np.abs(g_model))
-    with pytest.raises(ValueError, match="custom flexible"):
+    with pytest.raises(ValueError, match="only a FlexibleWheelset"):
         ws.to_dict()
+
+
+def test_flexible_round_trip_without_building():
+    """Flexible wheelsets serialise from their parameters; nothing is meshed or solved here."""
+    import tomli_w
+
+    from wheelrail.wheelset.geometry import WheelsetGeometry
+
     assert Wheelset.paper().to_dict() == {"kind": "paper"}
+    assert Wheelset.from_dict({"kind": "paper"}).model == Wheelset.paper().model
+    custom = Wheelset.flexible(geometry=WheelsetGeometry(brake_disc_y=(0.3,)), orders=8)
+    data = custom.to_dict()
+    tomli_w.dumps(data)  # TOML-able
+    again = Wheelset.from_dict(data)
+    assert again.model == custom.model and again.model.orders == 8
+    with pytest.raises(ValueError, match="orders"):
+        Wheelset.flexible(orders=0)
+    with pytest.raises(ValueError, match="either"):
+        Wheelset.flexible(custom.model, orders=8)
 
 
 # ---- the FE wheelset of the paper (Fig. 9) ---------------------------------------------------

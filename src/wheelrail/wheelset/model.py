@@ -10,9 +10,8 @@ computed receptance with the participation factors of Eq. (5).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable
-from dataclasses import dataclass, field
-from functools import cached_property
+from collections.abc import Iterable
+from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
@@ -37,16 +36,15 @@ class Wheelset:
     kind : {"rigid", "modes", "flexible"}
         ``"rigid"``: mass only (Ref. [20] of the paper); ``"modes"``: rigid body plus fixed tables
         of elastic modes (speed-independent; also what :meth:`from_measured` gives);
-        ``"flexible"``: the rotating 2.5-D FE model, built on first use.
+        ``"flexible"``: the rotating 2.5-D FE model.
     contact_modes, axle_modes : ModeTable
         The tables of a ``"modes"`` wheelset (empty otherwise).
     fixed_mass, fixed_radius : float or None
         Total mass (kg) and rolling radius (m) of a rigid or modes wheelset; ``None`` for the
         flexible one, whose values come from its geometry.
-    builder : callable or None
-        For ``"flexible"``: a function returning the ``FlexibleWheelset`` (called once, lazily).
-    spec : dict
-        What :meth:`to_dict` writes (the inputs that rebuild this wheelset).
+    model : FlexibleWheelset or None
+        The FE model of a flexible wheelset.  Constructing it is cheap; its mesh, matrices and
+        reduction are built (or loaded from the disk cache) on first use.
     """
 
     kind: str
@@ -54,15 +52,14 @@ class Wheelset:
     axle_modes: ModeTable = _NO_MODES
     fixed_mass: float | None = None
     fixed_radius: float | None = None
-    builder: Callable[[], object] | None = field(default=None, repr=False)
-    spec: dict = field(default_factory=dict, repr=False)
+    model: object | None = field(default=None, repr=False)
 
     def __post_init__(self):
         if self.kind not in ("rigid", "modes", "flexible"):
             raise ValueError(f"Wheelset.kind must be rigid, modes or flexible, got {self.kind!r}")
         if self.kind == "flexible":
-            if self.builder is None:
-                raise ValueError("Wheelset.builder is required for a flexible wheelset")
+            if self.model is None:
+                raise ValueError("Wheelset.model is required for a flexible wheelset")
         else:
             object.__setattr__(self, "fixed_mass", positive("mass", self.fixed_mass, "kg"))
             object.__setattr__(self, "fixed_radius", positive("radius", self.fixed_radius, "m"))
@@ -71,18 +68,24 @@ class Wheelset:
     @classmethod
     def paper(cls) -> Wheelset:
         """The default CRH-type flexible wheelset of the paper (1105.2 kg, R = 0.43 m)."""
+        from .flexible import FlexibleWheelset
 
-        def build():
-            from .flexible import FlexibleWheelset
-
-            return FlexibleWheelset.paper()
-
-        return cls(kind="flexible", builder=build, spec={"kind": "paper"})
+        return cls(kind="flexible", model=FlexibleWheelset.paper())
 
     @classmethod
-    def flexible(cls, model) -> Wheelset:
-        """Wrap an already configured ``FlexibleWheelset`` (custom geometry, mesh or orders)."""
-        return cls(kind="flexible", builder=lambda: model, spec={"kind": "flexible"})
+    def flexible(cls, model=None, **options) -> Wheelset:
+        """A flexible wheelset: an existing ``FlexibleWheelset``, or one made from ``options``.
+
+        ``options`` are ``FlexibleWheelset``'s fields (``geometry=WheelsetGeometry(...)``,
+        ``mesh_size``, ``orders``, ``loss_factor``, ...), validated here.
+        """
+        from .flexible import FlexibleWheelset
+
+        if model is None:
+            model = FlexibleWheelset(**options)
+        elif options:
+            raise ValueError("give either a FlexibleWheelset or its options, not both")
+        return cls(kind="flexible", model=model)
 
     @classmethod
     def rigid(cls, mass: float = 1105.2, radius: float = 0.43) -> Wheelset:
@@ -175,9 +178,17 @@ class Wheelset:
     @classmethod
     def from_dict(cls, data: dict) -> Wheelset:
         """Inverse of :meth:`to_dict`."""
-        kind = data.get("kind")
+        data = dict(data)
+        kind = data.pop("kind", None)
         if kind == "paper":
             return cls.paper()
+        if kind == "flexible":
+            from .geometry import WheelsetGeometry
+
+            geometry = dict(data.pop("geometry", {}))
+            if "brake_disc_y" in geometry:
+                geometry["brake_disc_y"] = tuple(geometry["brake_disc_y"])
+            return cls.flexible(geometry=WheelsetGeometry(**geometry), **data)
         if kind == "rigid":
             return cls.rigid(mass=data["mass"], radius=data["radius"])
         if kind == "modes":
@@ -187,18 +198,26 @@ class Wheelset:
                 [tuple(r) for r in data.get("contact_modes", [])],
                 [tuple(r) for r in data.get("axle_modes", [])],
             )
-        raise ValueError(f"wheelset kind must be 'paper', 'rigid' or 'modes', got {kind!r}")
+        raise ValueError(
+            f"wheelset kind must be 'paper', 'flexible', 'rigid' or 'modes', got {kind!r}"
+        )
 
     def to_dict(self) -> dict:
         """Plain data (TOML-able) that :meth:`from_dict` turns back into this wheelset.
 
-        A measured wheelset is written as its identified mode table.  A custom flexible model
-        has no serial form here; its geometry belongs to ``FlexibleWheelset``.
+        The paper's wheelset is written as ``{"kind": "paper"}``, any other flexible one with
+        all the fields of its ``FlexibleWheelset``; a measured wheelset as its mode table.
         """
         if self.kind == "flexible":
-            if self.spec.get("kind") != "paper":
-                raise ValueError("a custom flexible wheelset cannot be written with to_dict()")
-            return {"kind": "paper"}
+            from .flexible import FlexibleWheelset
+
+            if not isinstance(self.model, FlexibleWheelset):
+                raise ValueError("only a FlexibleWheelset model can be written with to_dict()")
+            if self.model == FlexibleWheelset.paper():
+                return {"kind": "paper"}
+            out = {"kind": "flexible", **asdict(self.model)}
+            out["geometry"]["brake_disc_y"] = list(out["geometry"]["brake_disc_y"])
+            return out
         out = {"kind": self.kind, "mass": self.fixed_mass, "radius": self.fixed_radius}
         if self.kind == "modes":
             out["contact_modes"] = [list(r) for r in self.contact_modes.rows()]
@@ -206,13 +225,6 @@ class Wheelset:
         return out
 
     # ---- properties ---------------------------------------------------------------------------
-    @cached_property
-    def model(self):
-        """The ``FlexibleWheelset`` behind a flexible wheelset (built on first access)."""
-        if self.kind != "flexible":
-            raise AttributeError(f"a {self.kind} wheelset has no FE model")
-        return self.builder()
-
     @property
     def mass(self) -> float:
         """Total wheelset mass, kg."""
