@@ -46,14 +46,17 @@ def cached_arrays(
         return {k: np.asarray(v) for k, v in compute().items()}
     path = folder / f"{kind}-{key_of(kind, inputs)[:32]}.npz"
     if path.exists():
-        with np.load(path, allow_pickle=False) as data:
-            return {k: data[k] for k in data.files}
+        try:
+            with np.load(path, allow_pickle=False) as data:
+                return {k: data[k] for k in data.files}
+        except (OSError, ValueError, EOFError):
+            pass  # unreadable (e.g. a disk filled up while writing): compute it again
     arrays = {k: np.asarray(v) for k, v in compute().items()}
     folder.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=folder, suffix=".npz.tmp")
-    os.close(fd)
+    fd, tmp = tempfile.mkstemp(dir=folder, suffix=".tmp")
     try:
-        np.savez(tmp, **arrays)
+        with os.fdopen(fd, "wb") as fh:  # a file object, so numpy adds no ".npz" to the name
+            np.savez(fh, **arrays)
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):
