@@ -33,7 +33,7 @@ from .mesh import Mesh, mesh_wheelset
 from .rotating import PoleSet, direct_receptance, order_poles, receptance_from_poles, reduce_order
 
 #: bump when the cached model changes meaning
-_SCHEMA = 1
+_SCHEMA = 2
 #: required elements per shortest wavelength (shear waves in the axle, bending waves in the web) at
 #: the highest requested frequency. Calibrated by the mesh convergence study (tests): with 24 the
 #: natural frequencies below 4 kHz are within 0.5 % of a mesh twice as fine (the re-entrant corners

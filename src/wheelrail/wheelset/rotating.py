@@ -79,7 +79,7 @@ def reduce_order(fe: AxisymmetricFE, m: int, f_cut_hz: float) -> dict[str, np.nd
     shift = (2 * np.pi * 10.0) ** 2
     lu = spla.splu((K + shift * M).tocsc())
     op = spla.LinearOperator((n, n), matvec=lu.solve, dtype=float)
-    k = min(40, n - 2)
+    k = min(24, n - 2)  # enough for 10 kHz in every order; doubled below if not
     while True:
         w, V = spla.eigsh(K, k=k, M=M, sigma=-shift, OPinv=op, which="LM")
         if w.max() >= (2 * np.pi * f_cut_hz) ** 2 or k >= n - 2:
