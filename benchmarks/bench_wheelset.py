@@ -75,11 +75,7 @@ def chain(ws_kwargs: dict) -> None:
     with tempfile.TemporaryDirectory() as tmp:
         os.environ["WHEELRAIL_CACHE_DIR"] = tmp
         _clock("whole chain, cold cache (builds and stores)", run)
-        try:
-            _clock("whole chain, from the cache", run)
-        except EOFError as exc:
-            print(f"whole chain, from the cache: FAILED, the cache file is empty ({exc}); "
-                  "see wheelrail.cache (np.savez appends '.npz' to the temporary name)")
+        _clock("whole chain, from the cache", run)
 
 
 if __name__ == "__main__":

@@ -226,12 +226,6 @@ def test_bad_parameters_are_rejected(kwargs, match):
         FlexibleWheelset(**kwargs)
 
 
-@pytest.mark.xfail(
-    raises=EOFError,
-    strict=False,
-    reason="wheelrail.cache passes '<tmp>.npz.tmp' to np.savez, which appends '.npz', so the "
-    "cache file is left empty (fix in src/wheelrail/cache.py: save through an open file)",
-)
 def test_built_model_is_cached_on_disk(tmp_path, monkeypatch):
     monkeypatch.setenv("WHEELRAIL_CACHE_DIR", str(tmp_path))
     small = {"mesh_size": 0.04, "orders": 3}
