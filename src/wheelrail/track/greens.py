@@ -11,12 +11,14 @@ With this definition the paper's Eq. (7) holds as printed.
 
 Storage and evaluation.  Only the harmonics ``g_j`` are stored (for ``0 <= tau < 1/(2*df)``, on
 a grid ``oversample`` times finer than ``1/(2*f_max)`` by zero padding the spectrum), together
-with the ``Q_j(x', f >= 0)`` they came from.  Between samples ``g_j`` is interpolated by Keys'
+with the ``Q_j(x', f >= 0)`` they came from.  At ``x' = 0`` the response jumps at ``tau = 0+``
+by the shear-wave step ``1/(2*sqrt(rhoA*kGA))``; that step is split off analytically before the
+transform and added back exactly, so it leaves no ripple.  Between samples ``g_j`` is interpolated by Keys'
 cubic convolution (fourth-order accurate), which at the default oversampling of 4 is exact to
 about 1e-4 of the peak for content at ``f_max``.  The frequency range is truncated with a
-rectangular window as in the paper, so ``G^R`` carries a small Gibbs ripple around its jump at
-``tau = 0`` (the shear-wave step of a Timoshenko rail, ``1/(2*sqrt(rhoA*kGA))``); the causal
-model is zero for ``tau < 0``, which :meth:`RailGreensFunction.__call__` returns there.
+rectangular window as in the paper; what leaks to ``tau < 0`` is recorded in
+:attr:`RailGreensFunction.noncausal`, and :meth:`RailGreensFunction.__call__` returns the causal
+model's zero there.
 
 Second route (:func:`moving_point_impulse_response`): an impulse has no duration, so
 ``G^R(x', p, tau) = g_stat(x = p + x', xi = p - c*tau, tau)``, the stationary impulse response
@@ -36,7 +38,13 @@ from .moving import Quadrature, check_speed, moving_harmonics
 from .params import Track
 from .stationary import _FloquetTrack
 
-_SCHEMA = 1  # bump when the meaning or layout of the cached table changes
+_SCHEMA = 2  # bump when the meaning or layout of the cached table changes
+_STEP_DECAY = 2e-3  # s, decay time of the analytic step split off the coincident-point response
+
+
+def _shear_step(track: Track) -> float:
+    """Jump of the point impulse response at 0+, m/(N s): the shear wave of a Timoshenko rail."""
+    return 0.5 / math.sqrt(track.rail.mass_per_length * track.rail.shear_stiffness)
 
 
 @dataclass(frozen=True, eq=False)
@@ -55,6 +63,7 @@ class RailGreensFunction:
     tau_step: float
     g: np.ndarray = field(repr=False)  # (n_harmonics, n_offsets, n_tau) complex, tau = k*tau_step
     q: np.ndarray = field(repr=False)  # (n_freq, n_harmonics, n_offsets) complex, f = k*df >= 0
+    noncausal: np.ndarray = field(repr=False)  # per offset: max|G(tau < 0)| / max|G(tau >= 0)|
 
     @property
     def tau_max(self) -> float:
@@ -189,7 +198,28 @@ def rail_greens_function(
     def compute():
         freq = np.arange(int(round(n_pos)) + 1) * df_hz
         q = moving_harmonics(track, speed, 2 * np.pi * freq, offsets, int(harmonics), quad)
-        return {"q": q, "g": _harmonics_in_time(q, df_hz, int(oversample))}
+        # The coincident-point response jumps at tau = 0+ by the shear-wave step
+        # 1/(2*sqrt(rhoA*kGA)) (a 1/(i*Omega) tail of Q_0, whatever the speed): transform
+        # Q_0 minus the spectrum of a decaying step and add that step back exactly, so the
+        # truncated spectrum leaves no Gibbs ripple of the jump before tau = 0.
+        step = _shear_step(track)
+        q_smooth = q.copy()
+        at_load = [i for i, x in enumerate(offsets) if x == 0.0]
+        j0 = int(harmonics)
+        q_smooth[:, j0, at_load] -= (step / (2j * np.pi * freq + 1.0 / _STEP_DECAY))[:, None]
+        full = _harmonics_in_time(q_smooth, df_hz, int(oversample))
+        keep = full.shape[-1] // 2
+        tau = np.arange(keep) / (2.0 * f_max_hz * int(oversample))
+        full[j0, at_load, :keep] += step * np.exp(-tau / _STEP_DECAY)
+        # The truncated spectrum leaks a little response to tau < 0 (Gibbs at the jump at 0):
+        # measure it over load positions across the bay, relative to the causal peak.
+        js = np.arange(-int(harmonics), int(harmonics) + 1)
+        p = np.linspace(0.0, track.sleeper_spacing, 8, endpoint=False)
+        ph = np.exp(-2j * np.pi * np.outer(p, js) / track.sleeper_spacing)
+        resp = np.real(np.einsum("pj,jxt->pxt", ph, full))
+        noncausal = np.abs(resp[..., keep:]).max(axis=(0, 2)) / np.abs(resp[..., :keep]).max(
+            axis=(0, 2))
+        return {"q": q, "g": full[..., :keep].copy(), "noncausal": noncausal}
 
     table = cache.cached_arrays("rail-greens", inputs, compute)
     return RailGreensFunction(
@@ -202,11 +232,13 @@ def rail_greens_function(
         tau_step=1.0 / (2.0 * f_max_hz * oversample),
         g=table["g"],
         q=table["q"],
+        noncausal=table["noncausal"],
     )
 
 
 def _harmonics_in_time(q: np.ndarray, df_hz: float, oversample: int) -> np.ndarray:
-    """``g_j(x', tau_k)`` for ``0 <= tau_k < 1/(2 df)`` from ``Q_j(x', f >= 0)`` (rectangular window).
+    """``g_j(x', tau_k)``, shape ``(n_harmonics, n_offsets, n_tau)``, over one period ``1/df``
+    (the second half is ``tau < 0``), from ``Q_j(x', f >= 0)`` with a rectangular window.
 
     Negative frequencies from the reality condition ``Q_j(-f) = conj(Q_{-j}(f))``.
     """
@@ -216,8 +248,7 @@ def _harmonics_in_time(q: np.ndarray, df_hz: float, oversample: int) -> np.ndarr
     spec[: n_pos + 1] = q
     spec[n_fft - n_pos :] = np.conj(q[1:, ::-1, :])[::-1]
     g = np.fft.ifft(spec, axis=0) * (n_fft * df_hz)
-    keep = n_fft // 2
-    return np.ascontiguousarray(np.moveaxis(g[:keep], 0, -1))
+    return np.ascontiguousarray(np.moveaxis(g, 0, -1))
 
 
 def _keys_cubic(table: np.ndarray, position: np.ndarray) -> np.ndarray:

@@ -1,0 +1,147 @@
+"""Rail moving Green's function (paper Eq. 1, MODEL.md 1.6): two routes, causality, spectrum."""
+
+import time
+
+import numpy as np
+import pytest
+
+import wheelrail as wr
+from wheelrail.track.greens import _harmonics_in_time, moving_point_impulse_response
+
+TRACK = wr.Track.paper()
+C400 = 400 / 3.6
+
+
+@pytest.fixture(scope="module")
+def coarse():
+    return wr.rail_greens_function(TRACK, C400, (0.0, 2.5), f_max_hz=4000.0, df_hz=8.0,
+                                   harmonics=8)
+
+
+def test_real_causal_and_cached(coarse):
+    tau = np.linspace(-0.01, 0.06, 500)
+    g = coarse(0.0, 0.325, tau)
+    assert g.dtype == float and np.all(np.isfinite(g))
+    assert np.all(g[tau < 0] == 0.0)
+    assert np.all(coarse.noncausal < 0.02)
+    t0 = time.perf_counter()
+    again = wr.rail_greens_function(TRACK, C400, (0.0, 2.5), f_max_hz=4000.0, df_hz=8.0,
+                                    harmonics=8)
+    assert time.perf_counter() - t0 < 1.0
+    assert np.array_equal(again.g, coarse.g)
+
+
+def test_spectrum_of_the_green_function_is_the_receptance(coarse):
+    # Forward transform of the causal G^R at fixed p, on the table's own frequency grid.
+    p = 0.2
+    tau = np.arange(0, coarse.tau_max, coarse.tau_step)
+    g = coarse(0.0, p, tau)
+    f = coarse.freq_hz
+    spec = np.exp(-2j * np.pi * np.outer(f, tau)) @ g * coarse.tau_step
+    q = coarse.receptance(0.0, p)
+    inside = f < 0.9 * coarse.f_max_hz  # away from the band edge, where the window bites
+    err = np.abs(spec - q)[inside].max() / np.abs(q).max()
+    assert err < 0.02
+
+
+def test_static_deflection_of_a_load_at_rest_is_the_stationary_one():
+    gf = wr.rail_greens_function(TRACK, 0.0, (0.0, 1.0), f_max_hz=1000.0, df_hz=10.0,
+                                 harmonics=15)
+    for p, x in [(0.325, 0.0), (0.0, 0.0), (0.1, 1.0)]:
+        assert np.isclose(gf.static(x, p), wr.track_receptance(TRACK, [0.0], load_position=p,
+                                                               offset=x)[0].real, rtol=2e-3)
+
+
+def test_routes_agree_on_a_coarse_grid(coarse):
+    # (from 0.5 ms: at tau = 0 route 2 shows the band-limited half of the shear step, route 1
+    # the exact step)
+    tau = np.linspace(0.0005, 0.02, 40)
+    for x in (0.0, 2.5):
+        g1 = coarse(x, 0.325, tau)
+        g2 = moving_point_impulse_response(TRACK, C400, x, 0.325, tau, f_max_hz=4000.0,
+                                           df_hz=8.0)
+        # raw routes band-limit differently along the moving path (see the slow test)
+        assert np.abs(g1 - g2).max() < 0.1 * np.abs(g1).max()
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(df_hz=0.3), "whole number"),
+        (dict(df_hz=8.0, duration=0.5), "resolves delays up to"),
+        (dict(harmonics=-1), "harmonics"),
+        (dict(f_max_hz=0.0), "f_max_hz"),
+        (dict(offsets=[np.nan]), "offsets"),
+    ],
+)
+def test_bad_inputs_are_refused(kwargs, match):
+    args = dict(f_max_hz=4000.0, df_hz=8.0, harmonics=4)
+    args.update(kwargs)
+    offsets = args.pop("offsets", (0.0,))
+    with pytest.raises(ValueError, match=match):
+        wr.rail_greens_function(TRACK, C400, offsets, **args)
+
+
+def test_bad_evaluations_are_refused(coarse):
+    with pytest.raises(ValueError, match="was not computed"):
+        coarse(1.0, 0.0, [0.0])
+    with pytest.raises(ValueError, match="resolves only"):
+        coarse(0.0, 0.0, [0.1])
+    with pytest.raises(ValueError, match="cannot resolve"):
+        coarse.check_time_step(1e-3)
+    assert coarse.check_time_step(1e-4) == 1e-4
+
+
+def _taper(f, start, stop):
+    w = np.ones_like(f)
+    band = (f > start) & (f < stop)
+    w[band] = np.cos(0.5 * np.pi * (f[band] - start) / (stop - start)) ** 2
+    w[f >= stop] = 0.0
+    return w
+
+
+@pytest.mark.slow
+def test_paper_resolution_routes_causality_and_fig_6_7_spectra():
+    gf = wr.rail_greens_function(TRACK, C400, (0.0, 5.0))  # 4 kHz, 0.5 Hz, j = -15..15
+    p = 0.325
+    tau = np.arange(0.0, 0.02 + 1e-9, 1 / 16000)
+    assert np.all(gf.noncausal < 0.01)
+    # Raw routes: each truncates its own spectrum at 4 kHz, but along different lines (fixed p,
+    # or fixed source and receiver), so they differ by what lies near the band edge.  With the
+    # same smooth band limit applied to the same quantity -- the spectrum at fixed p, i.e. a
+    # filter along the moving path -- they must agree.  Route 2 is taken to 8 kHz and filtered
+    # along the path in time.
+    w = _taper(gf.freq_hz, 2500.0, 3500.0)
+    g_w = _harmonics_in_time(gf.q * w[:, None, None], gf.df_hz, 4)
+    fine = np.arange(-0.005, 0.025, 1 / 16000)
+    f8 = np.arange(0.0, 8000.0 + 1, 2.0)
+    spec = _taper(f8, 2500.0, 3500.0)
+    kernel_t = np.arange(-0.005, 0.005 + 1e-9, 1 / 16000)
+    kernel = (2 * np.real(np.exp(2j * np.pi * np.outer(kernel_t, f8)) @ spec) - 1) * 2.0 / 16000
+    for ix, x in enumerate((0.0, 5.0)):
+        raw1 = gf(x, p, tau)
+        raw2 = moving_point_impulse_response(TRACK, C400, x, p, tau)
+        peak = np.abs(raw1).max()
+        print(f"x'={x}: raw routes differ by {np.abs(raw1 - raw2).max() / peak:.4f} of the peak")
+        phase = np.exp(-2j * np.pi * gf.js * p / 0.65)
+        g1 = np.real(phase @ g_w[:, ix, :])
+        t1 = np.arange(g1.size) * gf.tau_step
+        path = moving_point_impulse_response(TRACK, C400, x, p, fine, f_max_hz=8000.0, df_hz=2.0)
+        path[fine < 0] = 0.0
+        g2 = np.convolve(path, kernel, mode="same")
+        g1_on = np.interp(fine, t1, g1)
+        sel = (fine >= 0) & (fine <= 0.02)
+        err = np.abs(g1_on - g2)[sel].max() / np.abs(g1_on[sel]).max()
+        print(f"x'={x}: band-limited routes differ by {err:.4f} of the peak")
+        assert err < 0.01
+    # Fig. 6/7: spectrum of G^R over 0.5 s (2 Hz) peaks near 180, 858/1028 and 2414/2752 Hz
+    t = np.arange(0.0, 0.5, gf.tau_step)
+    for x in (0.0, 5.0):
+        g = gf(x, p, t)
+        f = np.arange(2.0, 4000.0, 2.0)
+        mag = np.abs(np.exp(-2j * np.pi * np.outer(f, t)) @ g)
+        for target in (858.0, 1028.0, 2414.0, 2752.0):
+            band = np.abs(f - target) < 40
+            i = np.argmax(mag[band])
+            local = mag[band][i]
+            assert 0 < i < band.sum() - 1 and local > 1.05 * mag[band].min(), (x, target)
