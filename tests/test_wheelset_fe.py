@@ -8,7 +8,8 @@ import scipy.sparse.linalg as spla
 
 from wheelrail.wheelset.fe import AxisymmetricFE
 from wheelrail.wheelset.geometry import WheelsetGeometry
-from wheelrail.wheelset.mesh import mesh_wheelset
+from wheelrail.wheelset.mesh import Mesh, mesh_wheelset
+from wheelrail.wheelset.rotating import order_poles, reduce_order
 
 
 @pytest.fixture(scope="module", params=["hollow", "solid"])
@@ -112,3 +113,60 @@ def test_mesh_convergence_below_4khz():
     change = _max_change(fine, default)
     print(f"max change of natural frequencies below 4 kHz, 0.02 -> 0.01 m: {100 * change:.3f} %")
     assert change < 5e-3
+
+
+def _ring_mesh(radius, thickness, half_width, nr=4, ny=2):
+    """Structured 6-node triangle mesh of a rectangular ring section, ``y`` in [0, half_width]."""
+    r = np.linspace(radius - thickness / 2, radius + thickness / 2, 2 * nr + 1)
+    y = np.linspace(0.0, half_width, 2 * ny + 1)
+    R, Y = np.meshgrid(r, y, indexing="ij")
+    nodes = np.column_stack([R.ravel(), Y.ravel()])
+
+    def idx(i, j):
+        return i * len(y) + j
+
+    elements = []
+    for i in range(0, 2 * nr, 2):
+        for j in range(0, 2 * ny, 2):
+            a, b, c, d = idx(i, j), idx(i + 2, j), idx(i + 2, j + 2), idx(i, j + 2)
+            elements.append([a, b, c, idx(i + 1, j), idx(i + 2, j + 1), idx(i + 1, j + 1)])
+            elements.append([a, c, d, idx(i + 1, j + 1), idx(i + 1, j + 2), idx(i, j + 1)])
+    return Mesh(nodes=nodes, elements=np.array(elements), contact_node=0, journal_node=0)
+
+
+def test_thin_ring_modes_match_closed_form():
+    """Independent check of the order-m operators: the in-plane flexural modes of a thin ring,
+    ``omega_n^2 = E*I/(rho*A*R^4) * n^2 (n^2 - 1)^2 / (n^2 + 1)``, and its breathing mode
+    ``omega_0 = sqrt(E/rho)/R``."""
+    E, nu, rho, R, t, w = 2.1e11, 0.3, 7850.0, 0.5, 0.01, 0.01
+    fe = AxisymmetricFE(_ring_mesh(R, t, w / 2), E, nu, rho)
+    I, A = w * t**3 / 12, w * t
+    for n in (0, 2, 3, 4):
+        P = fe.constraint(n)
+        K = (P.T @ fe.stiffness(n) @ P).tocsc()
+        M = (P.T @ fe.mass @ P).tocsc()
+        w2 = np.sort(spla.eigsh(K, k=6, M=M, sigma=-1.0, return_eigenvectors=False))
+        f = np.sqrt(np.abs(w2)) / (2 * np.pi)
+        if n == 0:
+            exact = np.sqrt(E / rho) / R / (2 * np.pi)
+            got = f[np.argmin(np.abs(f - exact))]
+        else:
+            exact = np.sqrt(E * I / (rho * A * R**4) * n**2 * (n**2 - 1) ** 2 / (n**2 + 1))
+            exact /= 2 * np.pi
+            got = f[f > 1.0][0]
+        assert got == pytest.approx(exact, rel=1e-2), n
+
+
+def test_rotating_thin_ring_splits_by_bryans_factor():
+    """Independent check of the Coriolis matrix for m >= 2: in the body frame the two travelling
+    flexural waves of order n of a ring spinning slowly at Omega have frequencies
+    ``omega_n +- 2*n*Omega/(n^2 + 1)`` (Bryan's effect)."""
+    E, nu, rho, R, t, w = 2.1e11, 0.3, 7850.0, 0.5, 0.01, 0.01
+    fe = AxisymmetricFE(_ring_mesh(R, t, w / 2), E, nu, rho)
+    for n in (2, 3):
+        red = reduce_order(fe, n, 2000.0)
+        wn = np.sqrt(red["lam"][0])
+        omega = 1e-3 * wn  # slow: the O(Omega^2) spin-softening terms are negligible
+        sets = {ps.order: ps for ps in order_poles(red, n, omega, 0.0, False) if ps.branch == 1}
+        lam = [sets[s].poles[np.argmin(np.abs(sets[s].poles - wn))].real for s in (n, -n)]
+        assert abs(lam[0] - lam[1]) == pytest.approx(4 * n * omega / (n**2 + 1), rel=1e-2)
