@@ -310,7 +310,9 @@ class FlexibleWheelset:
         -------
         f_hz, zeta, A : ndarray
             Resonance frequencies ``Omega_s/2pi`` (Hz), damping ratios and participation factors
-            (1/kg, i.e. m/N rad^2/s^2), sorted by frequency.
+            (1/kg, i.e. m/N rad^2/s^2), sorted by frequency. Resonances whose ``|A|`` is below
+            ``1e-9`` of the largest (not excited by this load) are left out; for the axle-box
+            load (a transfer receptance) ``A`` may be negative.
         """
         self._check_load(load)
         self.rotation_speed(speed)
@@ -318,7 +320,10 @@ class FlexibleWheelset:
         res = self._resonances(speed, load, f_max_hz)
         p = np.array([x[1] for x in res])
         c = np.array([x[2] for x in res])
-        return np.abs(p) / (2 * np.pi), p.imag / np.abs(p), -2 * p.real * c.real
+        A = -2 * p.real * c.real
+        # modes the load cannot excite (e.g. m = 0 torsion at rest) come out at rounding level
+        keep = np.abs(A) > 1e-9 * np.max(np.abs(A))
+        return np.abs(p[keep]) / (2 * np.pi), p[keep].imag / np.abs(p[keep]), A[keep]
 
     def resonance_pairs(self, speed: float, f_max_hz: float = 4000.0) -> list[dict]:
         """Table 2: each non-rotating mode and the two fixed-frame resonances it splits into.
