@@ -250,6 +250,9 @@ def _compare(track, case, fe_options, freqs):
 @pytest.mark.parametrize("track", [PAPER, SINGLE], ids=["pair", "single"])
 @pytest.mark.parametrize("case", list(CASES))
 def test_stationary_receptance_matches_fe(track, case):
+    """Measured (commit 222d9a3): max complex error 4.8e-6 (pair, point), 1.0e-5 (pair, 1.3 m
+    transfer), 2.4e-5 (single spring), all at 2553 Hz / 4000 Hz, where the FE mesh dominates;
+    excluded as a dip: 950.7 Hz for the single spring above a sleeper, nothing else."""
     _compare(track, case, PERIODIC, COMPARE_F)
 
 
