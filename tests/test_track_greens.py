@@ -145,3 +145,20 @@ def test_paper_resolution_routes_causality_and_fig_6_7_spectra():
             i = np.argmax(mag[band])
             local = mag[band][i]
             assert 0 < i < band.sum() - 1 and local > 1.05 * mag[band].min(), (x, target)
+
+
+def test_interpolation_between_samples_matches_the_direct_fourier_sum(coarse):
+    # Off-grid delays at x' = 2.5 m (no analytic step there): the band-limited sum itself.
+    tau = np.linspace(0.0003, 0.03, 97) + 0.37 * coarse.tau_step
+    js = coarse.js
+    q = coarse.q[:, :, 1]  # (freq, j)
+    f = coarse.freq_hz
+    w = np.where(f == 0, 1.0, 2.0)
+    p = 0.41
+    ph = np.exp(-2j * np.pi * js * p / 0.65)
+    # sum over +-f via the reality condition: G = sum_f w_f Re(Q(p, f) e^{2 pi i f tau}) df
+    qp = q @ ph
+    direct = (w[None, :] * np.real(qp[None, :] * np.exp(2j * np.pi * np.outer(tau, f)))).sum(
+        axis=1) * coarse.df_hz
+    interp = coarse(2.5, p, tau)
+    assert np.abs(interp - direct).max() < 2e-3 * np.abs(direct).max()

@@ -57,7 +57,7 @@ def receptance_scalar(b2, w2, EI, kGA, rhoA, rhoI):
 
 @numba.njit(cache=True)
 def waves(w, EI, kGA, rhoA, rhoI):
-    """``(k_1, C_1, k_2, C_2)`` at one frequency ``w != 0`` (rad/s): ``g = sum_r C_r exp(-i k_r |x|)``.
+    """``(k_1, C_1, k_2, C_2)`` at one ``w != 0`` (rad/s): ``g = sum_r C_r exp(-i k_r |x|)``.
 
     From partial fractions ``H = sum_r R_r/(beta^2 - lambda_r)`` and
     ``(1/2pi) int exp(i*beta*x)/(beta^2 - k^2) dbeta = exp(-i*k*|x|)/(2*i*k)`` for ``Im k <= 0``.

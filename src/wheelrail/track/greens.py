@@ -13,10 +13,10 @@ Storage and evaluation.  Only the harmonics ``g_j`` are stored (for ``0 <= tau <
 a grid ``oversample`` times finer than ``1/(2*f_max)`` by zero padding the spectrum), together
 with the ``Q_j(x', f >= 0)`` they came from.  At ``x' = 0`` the response jumps at ``tau = 0+``
 by the shear-wave step ``1/(2*sqrt(rhoA*kGA))``; that step is split off analytically before the
-transform and added back exactly, so it leaves no ripple.  Between samples ``g_j`` is interpolated by Keys'
-cubic convolution (fourth-order accurate), which at the default oversampling of 4 is exact to
-about 1e-4 of the peak for content at ``f_max``.  The frequency range is truncated with a
-rectangular window as in the paper; what leaks to ``tau < 0`` is recorded in
+transform and added back exactly, so it leaves no ripple.  Between samples ``g_j`` is
+interpolated by Keys' cubic convolution (third-order accurate; at the default oversampling of 4
+its error is checked in the tests against the direct Fourier sum).  The frequency range is
+truncated with a rectangular window as in the paper; what leaks to ``tau < 0`` is recorded in
 :attr:`RailGreensFunction.noncausal`, and :meth:`RailGreensFunction.__call__` returns the causal
 model's zero there.
 
@@ -96,7 +96,7 @@ class RailGreensFunction:
         return np.exp(-2j * np.pi * self.js * p / self.track.sleeper_spacing)
 
     def harmonic(self, offset: float, tau) -> np.ndarray:
-        """``g_j(x', tau)`` for every harmonic, shape ``tau.shape + (n_harmonics,)``; 0 for tau < 0."""
+        """``g_j(x', tau)``, shape ``tau.shape + (n_harmonics,)``; 0 for tau < 0."""
         tau = finite_array("tau", tau, "s")
         if np.any(tau > self.tau_max):
             raise ValueError(

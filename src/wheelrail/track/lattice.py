@@ -86,7 +86,8 @@ def reduced_lattice_triple(d, beta, w, L, EI, kGA, rhoA, rhoI):
         # e = -d: S'(-d) = exp(-i beta L) S'(L - d), with eps -> 1 - eps
         el = ek_l / ek_d  # exp(-i k (L - d))
         ebl = eb_l / eb_d  # exp(i beta (L - d))
-        sm += c * (el * _phi(u, fu, ebl / el, 1.0 - eps) - _phi(v, fv, ebl * el, 1.0 - eps) / el) / eb_l
+        sm += c * (el * _phi(u, fu, ebl / el, 1.0 - eps)
+                   - _phi(v, fv, ebl * el, 1.0 - eps) / el) / eb_l
     return s0, sd, sm
 
 
@@ -97,7 +98,8 @@ def _lattice_array(e, beta, omega, L, EI, kGA, rhoA, rhoI):
         shift = math.floor(e[i] / L)
         e0 = e[i] - shift * L
         w = regular_omega(omega[i])
-        m0 = receptance_scalar(beta[i] ** 2, w * w, EI, kGA, rhoA, rhoI) * np.exp(1j * beta[i] * e0) / L
+        h = receptance_scalar(beta[i] ** 2, w * w, EI, kGA, rhoA, rhoI)
+        m0 = h * np.exp(1j * beta[i] * e0) / L
         reduced = reduced_lattice_triple(e0, beta[i], w, L, EI, kGA, rhoA, rhoI)[1]
         out[i] = (reduced + m0) * np.exp(1j * beta[i] * shift * L)
     return out

@@ -4,8 +4,10 @@ For a unit load ``exp(i*Omega*t)`` moving at speed ``c`` the rail displacement a
 point ``s + x'`` (``s = x0 + c*t``) is ``Q(x', s, Omega) exp(i*Omega*t)`` with
 
     Q(x', s, Omega) = sum_j exp(-2*pi*i*j*s/L) Q_j(x', Omega),
-    Q_j = delta_j0 (1/2pi) int H(beta, w_0) e^{i beta x'} dbeta - (1/2pi) int T_j(beta) e^{i beta x'} dbeta,
-    T_j = s(w_j) H(beta, w_j) H(beta_j, w_j) (1/L) sum_pq e^{-i beta e_p} [(I + s A(beta_j, w_j))^-1]_pq e^{i beta_j e_q},
+    Q_j = delta_j0 (1/2pi) int H(beta, w_0) e^{i beta x'} dbeta
+          - (1/2pi) int T_j(beta) e^{i beta x'} dbeta,
+    T_j = s(w_j) H(beta, w_j) H(beta_j, w_j) (1/L)
+          * sum_pq e^{-i beta e_p} [(I + s A(beta_j, w_j))^-1]_pq e^{i beta_j e_q},
 
 ``beta_j = beta + 2*pi*j/L``, ``w_j = Omega - beta_j*c`` (the fixed-frame frequency the pads see).
 
@@ -39,16 +41,18 @@ class Quadrature:
 
     Parameters
     ----------
-    rtol : accepted Kronrod-Gauss difference, relative to the largest ``|Q_0|``
+    rtol : accepted Kronrod-Gauss difference, relative to the largest ``|Q_0|``; the difference
+        overstates the error of the Kronrod sum, the default gives about 1e-4 of the driving-point
+        receptance (tests/test_track_moving.py)
     panel_width : width of the initial panels, rad/m (must be fine enough to see a feature)
     core_margin : initial panels of that width cover ``|kappa| <= (J + core_margin)*2*pi/L``
     growth : ratio of successive initial panel widths beyond that region
     cutoff : largest ``|kappa|``, rad/m (the dropped remainder is of order ``cutoff^-2``)
     """
 
-    rtol: float = 1e-6
-    panel_width: float = 2.0
-    core_margin: float = 4.0
+    rtol: float = 3e-3
+    panel_width: float = 4.0
+    core_margin: float = 1.0
     growth: float = 1.3
     cutoff: float = 5000.0
 
@@ -59,7 +63,7 @@ class Quadrature:
             raise ValueError(f"Quadrature.growth must be >= 1, got {self.growth}")
 
     def initial_panels(self, spacing: float, harmonics: int) -> tuple[np.ndarray, float]:
-        """Edges of the initial panels on ``kappa >= 0`` (mirrored for ``kappa < 0``), and the core."""
+        """Initial panel edges on ``kappa >= 0`` (mirrored for ``kappa < 0``), and the core."""
         core = (harmonics + self.core_margin) * 2.0 * math.pi / spacing
         n_core = max(1, math.ceil(core / self.panel_width))
         edges = list(np.linspace(0.0, n_core * self.panel_width, n_core + 1))
@@ -78,7 +82,7 @@ def moving_harmonics(
     harmonics: int = 15,
     quadrature: Quadrature | None = None,
 ) -> np.ndarray:
-    """``Q_j(x', Omega)`` for ``j = -harmonics..harmonics``, shape ``(n_omega, 2*harmonics+1, n_offsets)``.
+    """``Q_j(x', Omega)``, ``j = -harmonics..harmonics``, shape ``(n_omega, n_j, n_offsets)``.
 
     Parameters
     ----------
@@ -300,7 +304,7 @@ def _kernel(omega, edges, width0, core, rtol, js, offsets, e, params, q):
 
 def moving_receptance(track: Track, speed: float, omega, offset: float, load_position: float,
                       harmonics: int = 15, quadrature: Quadrature | None = None) -> np.ndarray:
-    """``Q(x', p, Omega) = sum_j exp(-2*pi*i*j*p/L) Q_j(x', Omega)`` (m/N) at one offset/position."""
+    """``Q(x', p, Omega) = sum_j exp(-2*pi*i*j*p/L) Q_j(x', Omega)`` (m/N), one ``x'`` and ``p``."""
     q = moving_harmonics(track, speed, omega, (offset,), harmonics, quadrature)[..., 0]
     js = np.arange(-harmonics, harmonics + 1)
     return q @ np.exp(-2j * np.pi * js * load_position / track.sleeper_spacing)

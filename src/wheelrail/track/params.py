@@ -98,7 +98,9 @@ class Pad:
         object.__setattr__(self, "damping", positive("Pad.damping", self.damping, "N s/m"))
         object.__setattr__(self, "length", positive("Pad.length", self.length, "m"))
         if self.springs not in (1, 2):
-            raise ValueError(f"Pad.springs must be 1 (point spring) or 2 (pair), got {self.springs!r}")
+            raise ValueError(
+                f"Pad.springs must be 1 (point spring) or 2 (pair), got {self.springs!r}"
+            )
         if self.separation is None:
             object.__setattr__(self, "separation", self.length / math.sqrt(3.0))
         else:
@@ -121,7 +123,8 @@ class Pad:
     def support_stiffness(self, omega):
         """Complex stiffness of one spring, ``(k_p + i*omega*c_p)/springs`` (N/m); omega in rad/s.
 
-        ``omega`` is the fixed-frame frequency the pad sees (MODEL.md 1: viscous, not a loss factor).
+        ``omega`` is the fixed-frame frequency the pad sees (MODEL.md 1: viscous damping, not a
+        loss factor).
         """
         return (self.stiffness + 1j * np.asarray(omega) * self.damping) / self.springs
 

@@ -76,7 +76,7 @@ class _FloquetTrack:
         return out
 
     def propagate(self, y: np.ndarray, start, stop) -> np.ndarray:
-        """Carry state(s) ``y (..., 4, k)`` from ``start`` to ``stop`` within one cell (m from its left edge).
+        """Carry states ``y (..., 4, k)`` from ``start`` to ``stop`` (m from the cell's left edge).
 
         ``start``/``stop`` are scalars or per-frequency arrays with ``start <= stop``; springs at
         positions in ``[start, stop)`` act (a spring exactly at ``start`` is crossed).
@@ -95,7 +95,7 @@ class _FloquetTrack:
         return self.segment(stop - here) @ y
 
     def receptance(self, x, xi) -> np.ndarray:
-        """Displacement at ``x`` per unit force at ``xi`` (m/N), per frequency; ``x``, ``xi`` scalars."""
+        """Displacement at ``x`` per unit force at ``xi`` (m/N) per frequency; scalar positions."""
         L = self.track.sleeper_spacing
         # Shift both so that the load is in cell 0 (periodicity of the track).
         n_load = np.floor((xi + 0.5 * L) / L)
