@@ -105,7 +105,7 @@ def test_paper_resolution_routes_causality_and_fig_6_7_spectra():
     gf = wr.rail_greens_function(TRACK, C400, (0.0, 5.0))  # 4 kHz, 0.5 Hz, j = -15..15
     p = 0.325
     tau = np.arange(0.0, 0.02 + 1e-9, 1 / 16000)
-    assert np.all(gf.noncausal < 0.01)
+    assert np.all(gf.noncausal < 0.01)  # with the default 5 % roll-off below 4 kHz
     # Raw routes: each truncates its own spectrum at 4 kHz, but along different lines (fixed p,
     # or fixed source and receiver), so they differ by what lies near the band edge.  With the
     # same smooth band limit applied to the same quantity -- the spectrum at fixed p, i.e. a

@@ -16,7 +16,8 @@ by the shear-wave step ``1/(2*sqrt(rhoA*kGA))``; that step is split off analytic
 transform and added back exactly, so it leaves no ripple.  Between samples ``g_j`` is
 interpolated by Keys' cubic convolution (third-order accurate; at the default oversampling of 4
 its error is checked in the tests against the direct Fourier sum).  The frequency range is
-truncated with a rectangular window as in the paper; what leaks to ``tau < 0`` is recorded in
+truncated with a rectangular window as in the paper except for a short ``cos^2`` roll-off over
+the top 5 % (``taper``); what leaks to ``tau < 0`` is recorded in
 :attr:`RailGreensFunction.noncausal`, and :meth:`RailGreensFunction.__call__` returns the causal
 model's zero there.
 
@@ -38,7 +39,7 @@ from .moving import Quadrature, check_speed, moving_harmonics
 from .params import Track
 from .stationary import _FloquetTrack
 
-_SCHEMA = 2  # bump when the meaning or layout of the cached table changes
+_SCHEMA = 3  # bump when the meaning or layout of the cached table changes
 _STEP_DECAY = 2e-3  # s, decay time of the analytic step split off the coincident-point response
 
 
@@ -145,6 +146,7 @@ def rail_greens_function(
     harmonics: int = 15,
     duration: float | None = None,
     oversample: int = 4,
+    taper: float = 0.05,
     quadrature: Quadrature | None = None,
 ) -> RailGreensFunction:
     """Compute (or load from the cache) the rail's time-domain moving Green's function.
@@ -160,6 +162,10 @@ def rail_greens_function(
     harmonics : J, harmonics ``j = -J..J`` of the load position (the paper: 15)
     duration : longest delay the caller needs, s; refused if ``df_hz`` cannot resolve it
     oversample : time samples per ``1/(2*f_max_hz)``
+    taper : fraction of ``f_max_hz`` below it over which the spectrum rolls off as ``cos^2``
+        before the transform; 0 gives the paper's rectangular window.  The roll-off keeps the
+        Gibbs ripple of the wave fronts from leaking to ``tau < 0`` (at ``x' = 5 m`` about 1.1 %
+        of the peak with the rectangular window, 0.9 % with the default)
     quadrature : wavenumber quadrature for the ``Q_j``
     """
     speed = non_negative("speed", speed, "m/s")
@@ -179,6 +185,8 @@ def rail_greens_function(
         )
     if int(harmonics) != harmonics or harmonics < 0:
         raise ValueError(f"harmonics must be a whole number >= 0, got {harmonics!r}")
+    if not 0.0 <= taper < 1.0:
+        raise ValueError(f"taper must be in [0, 1), got {taper!r}")
     if int(oversample) != oversample or oversample < 1:
         raise ValueError(f"oversample must be a whole number >= 1, got {oversample!r}")
     offsets = tuple(float(x) for x in finite_array("offsets", np.atleast_1d(offsets), "m"))
@@ -192,6 +200,7 @@ def rail_greens_function(
         "df_hz": df_hz,
         "harmonics": int(harmonics),
         "oversample": int(oversample),
+        "taper": float(taper),
         "quadrature": quad.__dict__,
     }
 
@@ -207,7 +216,8 @@ def rail_greens_function(
         at_load = [i for i, x in enumerate(offsets) if x == 0.0]
         j0 = int(harmonics)
         q_smooth[:, j0, at_load] -= (step / (2j * np.pi * freq + 1.0 / _STEP_DECAY))[:, None]
-        full = _harmonics_in_time(q_smooth, df_hz, int(oversample))
+        full = _harmonics_in_time(q_smooth * _roll_off(freq, f_max_hz, taper)[:, None, None],
+                                  df_hz, int(oversample))
         keep = full.shape[-1] // 2
         tau = np.arange(keep) / (2.0 * f_max_hz * int(oversample))
         full[j0, at_load, :keep] += step * np.exp(-tau / _STEP_DECAY)
@@ -234,6 +244,16 @@ def rail_greens_function(
         q=table["q"],
         noncausal=table["noncausal"],
     )
+
+
+def _roll_off(freq: np.ndarray, f_max: float, taper: float) -> np.ndarray:
+    """1 below ``(1 - taper)*f_max``, ``cos^2`` down to 0 at ``f_max``."""
+    w = np.ones_like(freq)
+    if taper > 0:
+        start = (1.0 - taper) * f_max
+        band = freq > start
+        w[band] = np.cos(0.5 * np.pi * (freq[band] - start) / (f_max - start)) ** 2
+    return w
 
 
 def _harmonics_in_time(q: np.ndarray, df_hz: float, oversample: int) -> np.ndarray:

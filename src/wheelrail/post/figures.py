@@ -1,0 +1,131 @@
+"""The paper's receptance and Green's-function figures (Figs. 4, 6, 7), computed and drawn.
+
+Each ``figure_*`` function computes what it draws from the models (cached where the models
+cache), saves a PNG and returns the key numbers it shows, so the command line and the examples
+print and record the same values the figures carry.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from ..track.api import rail_greens_function, track_receptance  # noqa: E402
+from ..track.greens import RailGreensFunction  # noqa: E402
+from ..track.params import Track  # noqa: E402
+
+MID_SPAN = 0.325  # m, for the paper track
+
+
+def local_peaks(freq: np.ndarray, mag: np.ndarray, lo: float, hi: float, count: int = 2):
+    """The ``count`` highest local maxima of ``mag`` with ``lo < freq < hi``, by frequency."""
+    band = (freq > lo) & (freq < hi)
+    f, m = freq[band], mag[band]
+    idx = np.flatnonzero((m[1:-1] > m[:-2]) & (m[1:-1] >= m[2:])) + 1
+    best = idx[np.argsort(m[idx])[::-1][:count]]
+    return sorted(float(f[i]) for i in best)
+
+
+def sharp_features(freq: np.ndarray, mag: np.ndarray, lo: float, hi: float, count: int = 2,
+                   separation: float = 40.0):
+    """Frequencies of the ``count`` sharpest features (peaks or dips) of ``mag`` in ``(lo, hi)``:
+    the largest curvatures of ``log(mag)``, at least ``separation`` Hz apart."""
+    curv = np.zeros_like(mag)
+    curv[1:-1] = np.abs(np.diff(np.log(mag), 2))
+    band = np.flatnonzero((freq > lo) & (freq < hi))
+    picked: list[float] = []
+    for i in band[np.argsort(curv[band])[::-1]]:
+        if all(abs(freq[i] - f) >= separation for f in picked):
+            picked.append(float(freq[i]))
+        if len(picked) == count:
+            break
+    return sorted(picked)
+
+
+def figure_4(track: Track, speed: float, path: Path, wheelset=None, freq_hz=None) -> dict:
+    """Fig. 4: rail receptance at mid-span, stationary and moving, and the wheel's if given."""
+    from ..wheelset import wheelset_receptance
+
+    freq = np.geomspace(10.0, 4000.0, 1200) if freq_hz is None else np.asarray(freq_hz)
+    rail_still = np.abs(track_receptance(track, freq, load_position=MID_SPAN))
+    rail_moving = np.abs(track_receptance(track, freq, speed=speed, load_position=MID_SPAN))
+    fig, ax = plt.subplots(figsize=(8, 5))
+    ax.loglog(freq, rail_still, "k-", label="rail, stationary load")
+    ax.loglog(freq, rail_moving, "k--", label=f"rail, load at {speed * 3.6:.0f} km/h")
+    out = {
+        "rail_on_pad_peak_hz": local_peaks(freq, rail_still, 100, 400, 1),
+        "pinned_pinned_peak_hz": local_peaks(freq, rail_still, 700, 1200, 1),
+        "rail_on_pad_peak_moving_hz": local_peaks(freq, rail_moving, 100, 400, 1),
+        "pinned_pinned_split_moving_hz": local_peaks(freq, rail_moving, 750, 1150, 2),
+    }
+    if wheelset is not None:
+        still = np.abs(wheelset_receptance(wheelset, freq, 0.0))
+        moving = np.abs(wheelset_receptance(wheelset, freq, speed))
+        ax.loglog(freq, still, "b-", lw=0.8, label="wheel, not rotating")
+        ax.loglog(freq, moving, "r-", lw=0.8, label=f"wheel, rotating at {speed * 3.6:.0f} km/h")
+        crossing = np.flatnonzero(np.diff(np.sign(moving - rail_still)))
+        out["p2_crossing_hz"] = float(freq[crossing[0]]) if len(crossing) else None
+    k_contact = 6.58e-10
+    ax.axhline(k_contact, color="0.5", ls=":", label="linearised contact spring")
+    ax.set_xlabel("frequency (Hz)")
+    ax.set_ylabel("receptance magnitude (m/N)")
+    ax.set_title("Fig. 4: vertical receptance of the rail at mid-span and of the wheel")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return out
+
+
+def figure_greens(gf: RailGreensFunction, offset: float, path: Path, title: str) -> dict:
+    """Figs. 6/7: ``G^R(x', p = mid-span, tau)`` over 0-20 ms and its spectrum at 2 Hz."""
+    tau = np.arange(0.0, 0.02, 1 / 32000)
+    g = gf(offset, MID_SPAN, tau)
+    t_long = np.arange(0.0, min(0.5, gf.tau_max), gf.tau_step)
+    g_long = gf(offset, MID_SPAN, t_long)
+    freq = np.arange(2.0, gf.f_max_hz, 2.0)
+    spec = np.abs(np.exp(-2j * np.pi * np.outer(freq, t_long)) @ g_long) * gf.tau_step
+    fig, (a, b) = plt.subplots(2, 1, figsize=(8, 7))
+    a.plot(tau * 1e3, g * 1e6, "k-")
+    a.set_xlabel("tau (ms)")
+    a.set_ylabel("G^R (um/(N s))")
+    a.set_title(title)
+    a.grid(alpha=0.3)
+    b.semilogy(freq, spec, "k-")
+    b.set_xlabel("frequency (Hz)")
+    b.set_ylabel("|spectrum| (m/N)")
+    b.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return {
+        "peak": float(np.abs(g).max()),
+        "peak_tau_s": float(tau[np.argmax(np.abs(g))]),
+        "noncausal_fraction": float(gf.noncausal[gf.offset_index(offset)]),
+        "spectrum_features_hz": {
+            "rail_on_pad_peak": local_peaks(freq, spec, 100, 400, 1),
+            "first_pinned_pinned": sharp_features(freq, spec, 750, 1150, 2),
+            "second_pinned_pinned": sharp_features(freq, spec, 2200, 3000, 2),
+        },
+    }
+
+
+def track_figures(out: Path, speed: float = 400 / 3.6, *, df_hz: float = 0.5, wheelset=None,
+                  track: Track | None = None) -> dict:
+    """Figs. 4, 6 and 7 into ``out``; returns their key numbers."""
+    track = track or Track.paper()
+    out.mkdir(parents=True, exist_ok=True)
+    gf = rail_greens_function(track, speed, (0.0, 5.0), df_hz=df_hz)
+    return {
+        "fig4": figure_4(track, speed, out / "fig4_receptances.png", wheelset),
+        "fig6": figure_greens(gf, 0.0, out / "fig6_rail_greens_x0.png",
+                              "Fig. 6: G^R, x' = 0, p = 0.325 m"),
+        "fig7": figure_greens(gf, 5.0, out / "fig7_rail_greens_x5.png",
+                              "Fig. 7: G^R, x' = 5 m, p = 0.325 m"),
+    }
