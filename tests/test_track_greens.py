@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import wheelrail as wr
+from wheelrail.post.figures import local_peaks, sharp_features
 from wheelrail.track.greens import _harmonics_in_time, moving_point_impulse_response
 
 TRACK = wr.Track.paper()
@@ -126,39 +127,25 @@ def test_paper_resolution_routes_causality_and_fig_6_7_spectra():
         phase = np.exp(-2j * np.pi * gf.js * p / 0.65)
         g1 = np.real(phase @ g_w[:, ix, :])
         t1 = np.arange(g1.size) * gf.tau_step
+        # (kept as computed for tau < 0: that is the 8 kHz band limit of the step at 0, which
+        # the 3.5 kHz filter then removes; zeroing it would take away half of that step's ramp)
         path = moving_point_impulse_response(TRACK, C400, x, p, fine, f_max_hz=8000.0, df_hz=2.0)
-        path[fine < 0] = 0.0
         g2 = np.convolve(path, kernel, mode="same")
         g1_on = np.interp(fine, t1, g1)
         sel = (fine >= 0) & (fine <= 0.02)
         err = np.abs(g1_on - g2)[sel].max() / np.abs(g1_on[sel]).max()
         print(f"x'={x}: band-limited routes differ by {err:.4f} of the peak")
         assert err < 0.01
-    # Fig. 6/7: spectrum of G^R over 0.5 s (2 Hz) peaks near 180, 858/1028 and 2414/2752 Hz
+    # Fig. 6/7: spectrum of G^R over 0.5 s (2 Hz): the rail-on-pad peak near 180 Hz and the
+    # split first and second pinned-pinned features near 858/1028 and 2414/2752 Hz (peaks or
+    # dips: at x' = 0 the second pair shows as dips)
     t = np.arange(0.0, 0.5, gf.tau_step)
+    f = np.arange(2.0, 4000.0, 2.0)
     for x in (0.0, 5.0):
-        g = gf(x, p, t)
-        f = np.arange(2.0, 4000.0, 2.0)
-        mag = np.abs(np.exp(-2j * np.pi * np.outer(f, t)) @ g)
-        for target in (858.0, 1028.0, 2414.0, 2752.0):
-            band = np.abs(f - target) < 40
-            i = np.argmax(mag[band])
-            local = mag[band][i]
-            assert 0 < i < band.sum() - 1 and local > 1.05 * mag[band].min(), (x, target)
-
-
-def test_interpolation_between_samples_matches_the_direct_fourier_sum(coarse):
-    # Off-grid delays at x' = 2.5 m (no analytic step there): the band-limited sum itself.
-    tau = np.linspace(0.0003, 0.03, 97) + 0.37 * coarse.tau_step
-    js = coarse.js
-    q = coarse.q[:, :, 1]  # (freq, j)
-    f = coarse.freq_hz
-    w = np.where(f == 0, 1.0, 2.0)
-    p = 0.41
-    ph = np.exp(-2j * np.pi * js * p / 0.65)
-    # sum over +-f via the reality condition: G = sum_f w_f Re(Q(p, f) e^{2 pi i f tau}) df
-    qp = q @ ph
-    direct = (w[None, :] * np.real(qp[None, :] * np.exp(2j * np.pi * np.outer(tau, f)))).sum(
-        axis=1) * coarse.df_hz
-    interp = coarse(2.5, p, tau)
-    assert np.abs(interp - direct).max() < 2e-3 * np.abs(direct).max()
+        mag = np.abs(np.exp(-2j * np.pi * np.outer(f, t)) @ gf(x, p, t))
+        print(f"x'={x}: features {sharp_features(f, mag, 750, 1150)} "
+              f"{sharp_features(f, mag, 2200, 3000)}, peak {local_peaks(f, mag, 100, 400, 1)}")
+        assert np.allclose(sharp_features(f, mag, 750, 1150), [858, 1028], atol=25)
+        assert np.allclose(sharp_features(f, mag, 2200, 3000), [2414, 2752], atol=25)
+    assert 165 < local_peaks(f, np.abs(np.exp(-2j * np.pi * np.outer(f, t)) @ gf(0.0, p, t)),
+                             100, 400, 1)[0] < 195

@@ -260,14 +260,6 @@ def test_flexible_round_trip_without_building():
 
 
 # ---- the FE wheelset of the paper (Fig. 9) ---------------------------------------------------
-@pytest.fixture(scope="module")
-def paper_wheelset():
-    """The FE wheelset, built in this process so the test does not depend on the disk cache."""
-    with pytest.MonkeyPatch.context() as mp:
-        mp.setenv("WHEELRAIL_CACHE_DIR", "off")
-        ws = Wheelset.paper()
-        ws.natural_frequencies()  # builds the model inside the context
-    return ws
 
 
 @pytest.mark.slow

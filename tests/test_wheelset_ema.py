@@ -104,16 +104,6 @@ def test_bad_inputs(synthetic):
 
 
 # ---- the FE wheelset of the paper (Table 2, Fig. 8) ------------------------------------------
-@pytest.fixture(scope="module")
-def paper_wheelset():
-    """The FE wheelset, built in this process so the test does not depend on the disk cache."""
-    from wheelrail.wheelset import Wheelset
-
-    with pytest.MonkeyPatch.context() as mp:
-        mp.setenv("WHEELRAIL_CACHE_DIR", "off")
-        ws = Wheelset.paper()
-        ws.natural_frequencies()  # builds the model inside the context
-    return ws
 
 
 @pytest.mark.slow

@@ -189,16 +189,6 @@ def test_mode_table_is_immutable(table):
 
 
 # ---- the FE wheelset: the modal sum against the inverse FFT of its own receptance ------------
-@pytest.fixture(scope="module")
-def paper_wheelset():
-    """The FE wheelset, built in this process so the test does not depend on the disk cache."""
-    from wheelrail.wheelset import Wheelset
-
-    with pytest.MonkeyPatch.context() as mp:
-        mp.setenv("WHEELRAIL_CACHE_DIR", "off")
-        ws = Wheelset.paper()
-        ws.natural_frequencies()  # builds the model inside the context
-    return ws
 
 
 @pytest.mark.slow
