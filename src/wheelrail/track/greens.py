@@ -37,7 +37,7 @@ from .. import cache
 from .._validate import finite_array, non_negative, positive
 from .moving import Quadrature, check_speed, moving_harmonics
 from .params import Track
-from .stationary import _FloquetTrack
+from .stationary import FloquetTrack
 
 _SCHEMA = 3  # bump when the meaning or layout of the cached table changes
 _STEP_DECAY = 2e-3  # s, decay time of the analytic step split off the coincident-point response
@@ -308,7 +308,7 @@ def moving_point_impulse_response(
     tau = np.atleast_1d(finite_array("tau", tau, "s"))
     freq = np.arange(int(round(f_max_hz / df_hz)) + 1) * df_hz
     omega = 2 * np.pi * freq
-    floquet = _FloquetTrack(track, omega)
+    floquet = FloquetTrack(track, omega)
     weight = np.full(freq.shape, 2.0 * df_hz)
     weight[0] = df_hz  # f = 0 counted once; +-f_max both inside the window
     out = np.empty(tau.shape)

@@ -36,8 +36,17 @@ def _state_matrix(track: Track, omega: np.ndarray) -> np.ndarray:
     return C
 
 
-class _FloquetTrack:
-    """Per-frequency Floquet decomposition of the periodic track; evaluates responses."""
+class FloquetTrack:
+    """Floquet decomposition of the periodic track at a set of frequencies.
+
+    Built once per frequency grid; :meth:`receptance` then gives ``R(x, xi, omega)`` on that grid
+    for any pair of positions at the cost of a few 4x4 products per frequency.
+
+    Parameters
+    ----------
+    track : the track
+    omega : angular frequencies, rad/s, ``>= 0`` (1-D array)
+    """
 
     def __init__(self, track: Track, omega: np.ndarray):
         self.track = track
@@ -145,5 +154,5 @@ def stationary_receptance(track: Track, omega, x: float, xi: float) -> np.ndarra
     shape = omega.shape
     omega = omega.ravel()
     negative = omega < 0
-    out = _FloquetTrack(track, np.abs(omega)).receptance(float(x), float(xi))
+    out = FloquetTrack(track, np.abs(omega)).receptance(float(x), float(xi))
     return np.where(negative, np.conj(out), out).reshape(shape)
