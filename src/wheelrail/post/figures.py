@@ -23,12 +23,13 @@ MID_SPAN = 0.325  # m, for the paper track
 
 
 def local_peaks(freq: np.ndarray, mag: np.ndarray, lo: float, hi: float, count: int = 2):
-    """The ``count`` highest local maxima of ``mag`` with ``lo < freq < hi``, by frequency."""
+    """The ``count`` highest local maxima of ``mag`` with ``lo < freq < hi``, by frequency (Hz,
+    to 0.1 Hz)."""
     band = (freq > lo) & (freq < hi)
     f, m = freq[band], mag[band]
     idx = np.flatnonzero((m[1:-1] > m[:-2]) & (m[1:-1] >= m[2:])) + 1
     best = idx[np.argsort(m[idx])[::-1][:count]]
-    return sorted(float(f[i]) for i in best)
+    return sorted(round(float(f[i]), 1) for i in best)
 
 
 def sharp_features(freq: np.ndarray, mag: np.ndarray, lo: float, hi: float, count: int = 2,
@@ -41,19 +42,22 @@ def sharp_features(freq: np.ndarray, mag: np.ndarray, lo: float, hi: float, coun
     picked: list[float] = []
     for i in band[np.argsort(curv[band])[::-1]]:
         if all(abs(freq[i] - f) >= separation for f in picked):
-            picked.append(float(freq[i]))
+            picked.append(round(float(freq[i]), 1))
         if len(picked) == count:
             break
     return sorted(picked)
 
 
-def figure_4(track: Track, speed: float, path: Path, wheelset=None, freq_hz=None) -> dict:
-    """Fig. 4: rail receptance at mid-span, stationary and moving, and the wheel's if given."""
+def figure_4(gf: RailGreensFunction, path: Path, wheelset=None) -> dict:
+    """Fig. 4: rail receptance at mid-span, stationary and moving (the moving one is the
+    receptance the Green's function ``gf`` was built from), and the wheel's if given."""
     from ..wheelset import wheelset_receptance
 
-    freq = np.geomspace(10.0, 4000.0, 1200) if freq_hz is None else np.asarray(freq_hz)
+    track, speed = gf.track, gf.speed
+    keep = gf.freq_hz >= 10.0
+    freq = gf.freq_hz[keep]
     rail_still = np.abs(track_receptance(track, freq, load_position=MID_SPAN))
-    rail_moving = np.abs(track_receptance(track, freq, speed=speed, load_position=MID_SPAN))
+    rail_moving = np.abs(gf.receptance(0.0, MID_SPAN))[keep]
     fig, ax = plt.subplots(figsize=(8, 5))
     ax.loglog(freq, rail_still, "k-", label="rail, stationary load")
     ax.loglog(freq, rail_moving, "k--", label=f"rail, load at {speed * 3.6:.0f} km/h")
@@ -69,7 +73,7 @@ def figure_4(track: Track, speed: float, path: Path, wheelset=None, freq_hz=None
         ax.loglog(freq, still, "b-", lw=0.8, label="wheel, not rotating")
         ax.loglog(freq, moving, "r-", lw=0.8, label=f"wheel, rotating at {speed * 3.6:.0f} km/h")
         crossing = np.flatnonzero(np.diff(np.sign(moving - rail_still)))
-        out["p2_crossing_hz"] = float(freq[crossing[0]]) if len(crossing) else None
+        out["p2_crossing_hz"] = round(float(freq[crossing[0]]), 1) if len(crossing) else None
     k_contact = 6.58e-10
     ax.axhline(k_contact, color="0.5", ls=":", label="linearised contact spring")
     ax.set_xlabel("frequency (Hz)")
@@ -87,10 +91,13 @@ def figure_greens(gf: RailGreensFunction, offset: float, path: Path, title: str)
     """Figs. 6/7: ``G^R(x', p = mid-span, tau)`` over 0-20 ms and its spectrum at 2 Hz."""
     tau = np.arange(0.0, 0.02, 1 / 32000)
     g = gf(offset, MID_SPAN, tau)
-    t_long = np.arange(0.0, min(0.5, gf.tau_max), gf.tau_step)
-    g_long = gf(offset, MID_SPAN, t_long)
-    freq = np.arange(2.0, gf.f_max_hz, 2.0)
-    spec = np.abs(np.exp(-2j * np.pi * np.outer(freq, t_long)) @ g_long) * gf.tau_step
+    # 0.5 s of the response: its discrete transform falls on a 2 Hz grid (Figs. 6b, 7b)
+    n_long = int(round(min(0.5, gf.tau_max) / gf.tau_step))
+    g_long = gf(offset, MID_SPAN, np.arange(n_long) * gf.tau_step)
+    spectrum = np.abs(np.fft.rfft(g_long)) * gf.tau_step
+    all_freq = np.fft.rfftfreq(n_long, gf.tau_step)
+    band = (all_freq > 0) & (all_freq < gf.f_max_hz)
+    freq, spec = all_freq[band], spectrum[band]
     fig, (a, b) = plt.subplots(2, 1, figsize=(8, 7))
     a.plot(tau * 1e3, g * 1e6, "k-")
     a.set_xlabel("tau (ms)")
@@ -106,7 +113,7 @@ def figure_greens(gf: RailGreensFunction, offset: float, path: Path, title: str)
     plt.close(fig)
     return {
         "peak": float(np.abs(g).max()),
-        "peak_tau_s": float(tau[np.argmax(np.abs(g))]),
+        "peak_tau_s": round(float(tau[np.argmax(np.abs(g))]), 6),
         "noncausal_fraction": float(gf.noncausal[gf.offset_index(offset)]),
         "spectrum_features_hz": {
             "rail_on_pad_peak": local_peaks(freq, spec, 100, 400, 1),
@@ -123,7 +130,7 @@ def track_figures(out: Path, speed: float = 400 / 3.6, *, df_hz: float = 0.5, wh
     out.mkdir(parents=True, exist_ok=True)
     gf = rail_greens_function(track, speed, (0.0, 5.0), df_hz=df_hz)
     return {
-        "fig4": figure_4(track, speed, out / "fig4_receptances.png", wheelset),
+        "fig4": figure_4(gf, out / "fig4_receptances.png", wheelset),
         "fig6": figure_greens(gf, 0.0, out / "fig6_rail_greens_x0.png",
                               "Fig. 6: G^R, x' = 0, p = 0.325 m"),
         "fig7": figure_greens(gf, 5.0, out / "fig7_rail_greens_x5.png",
