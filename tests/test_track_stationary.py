@@ -1,7 +1,9 @@
 """Stationary receptance of the periodic track (MODEL.md 1.3): symmetries and Fig. 4 peaks."""
 
+import hypothesis.strategies as st
 import numpy as np
 import pytest
+from hypothesis import given, settings
 
 import wheelrail as wr
 
@@ -49,3 +51,19 @@ def test_fig4_peaks_rail_on_pad_and_pinned_pinned():
     # paper Fig. 4: about 190 Hz and 940 Hz
     assert 170 <= f_pad <= 210
     assert 900 <= f_pp <= 980
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    x=st.floats(-3.0, 3.0),
+    xi=st.floats(-3.0, 3.0),
+    f=st.floats(1.0, 5000.0),
+    shift=st.integers(-5, 5),
+)
+def test_reciprocity_and_periodicity_hold_anywhere(x, xi, f, shift):
+    a = wr.track_receptance(TRACK, [f], load_position=xi, offset=x - xi)
+    b = wr.track_receptance(TRACK, [f], load_position=x, offset=xi - x)
+    c = wr.track_receptance(TRACK, [f], load_position=xi + shift * 0.65, offset=x - xi)
+    assert np.allclose(a, b, rtol=1e-9, atol=0)
+    assert np.allclose(a, c, rtol=1e-9, atol=0)
+    assert np.all(np.isfinite(a))
