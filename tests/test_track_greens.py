@@ -1,7 +1,5 @@
 """Rail moving Green's function (paper Eq. 1, MODEL.md 1.6): two routes, causality, spectrum."""
 
-import time
-
 import numpy as np
 import pytest
 
@@ -19,16 +17,18 @@ def coarse():
                                    harmonics=8)
 
 
-def test_real_causal_and_cached(coarse):
+def test_real_causal_and_cached(coarse, monkeypatch):
     tau = np.linspace(-0.01, 0.06, 500)
     g = coarse(0.0, 0.325, tau)
     assert g.dtype == float and np.all(np.isfinite(g))
     assert np.all(g[tau < 0] == 0.0)
     assert np.all(coarse.noncausal < 0.02)
-    t0 = time.perf_counter()
+    def no_recompute(*args, **kwargs):
+        raise AssertionError("the cached table should have been used")
+
+    monkeypatch.setattr("wheelrail.track.greens.moving_harmonics", no_recompute)
     again = wr.rail_greens_function(TRACK, C400, (0.0, 2.5), f_max_hz=4000.0, df_hz=8.0,
                                     harmonics=8)
-    assert time.perf_counter() - t0 < 1.0
     assert np.array_equal(again.g, coarse.g)
 
 

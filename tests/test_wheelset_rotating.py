@@ -5,8 +5,6 @@ Run with ``-s`` to see the tables that the report quotes.
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pytest
 from reference.rotor_beam import first_bending_pair
@@ -231,8 +229,11 @@ def test_built_model_is_cached_on_disk(tmp_path, monkeypatch):
     small = {"mesh_size": 0.04, "orders": 3}
     first = FlexibleWheelset(**small)
     q1 = first.receptance([50.0, 500.0, 900.0], 400 * KMH)
-    t = time.perf_counter()
+
+    def no_rebuild(*args, **kwargs):
+        raise AssertionError("the cached model should have been used")
+
+    monkeypatch.setattr("wheelrail.wheelset.flexible.reduce_order", no_rebuild)
     again = FlexibleWheelset(**small)
     q2 = again.receptance([50.0, 500.0, 900.0], 400 * KMH)
-    assert time.perf_counter() - t < 1.0
     assert np.allclose(q1, q2)
