@@ -147,5 +147,17 @@ def test_paper_resolution_routes_causality_and_fig_6_7_spectra():
               f"{sharp_features(f, mag, 2200, 3000)}, peak {local_peaks(f, mag, 100, 400, 1)}")
         assert np.allclose(sharp_features(f, mag, 750, 1150), [858, 1028], atol=25)
         assert np.allclose(sharp_features(f, mag, 2200, 3000), [2414, 2752], atol=25)
+    # ... and that spectrum is the receptance the Green's function came from (trapezoidal weight
+    # at tau = 0, where the coincident-point response jumps)
+    n = int(round(0.5 / gf.tau_step))
+    for x in (0.0, 5.0):
+        g = gf(x, p, np.arange(n) * gf.tau_step)
+        spec = (np.fft.rfft(g) - 0.5 * g[0]) * gf.tau_step
+        f_dft = np.fft.rfftfreq(n, gf.tau_step)
+        sel = (f_dft > 0) & (f_dft < 3800)
+        q = gf.receptance(x, p)
+        err = np.abs(spec[sel] - q[np.round(f_dft[sel] / gf.df_hz).astype(int)]).max()
+        print(f"x'={x}: spectrum of G^R vs Q: {err / np.abs(q).max():.2e} of the peak")
+        assert err < 2e-3 * np.abs(q).max()
     assert 165 < local_peaks(f, np.abs(np.exp(-2j * np.pi * np.outer(f, t)) @ gf(0.0, p, t)),
                              100, 400, 1)[0] < 195
