@@ -48,3 +48,19 @@ def test_bad_parameters_name_the_field(make, field):
 def test_track_round_trips_through_a_dict():
     t = wr.Track(pad=wr.Pad(springs=1), sleeper_spacing=0.6)
     assert wr.Track.from_dict(t.to_dict()) == t
+
+
+@pytest.mark.parametrize(
+    "track", [wr.Track.paper(), wr.Track(pad=wr.Pad(springs=1), sleeper_spacing=0.6),
+              wr.Track(pad=wr.Pad(separation=0.2))]
+)
+def test_track_round_trips_through_toml(track):
+    text = track.to_toml()
+    assert "sleeper_spacing" in text
+    assert wr.Track.from_toml(text) == track
+
+
+def test_bad_toml_values_name_the_field():
+    text = wr.Track.paper().to_toml().replace("stiffness = 55000000.0", "stiffness = -1.0")
+    with pytest.raises(ValueError, match=r"Pad\.stiffness"):
+        wr.Track.from_toml(text)

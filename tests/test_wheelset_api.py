@@ -300,3 +300,17 @@ def test_paper_wheelset_through_the_facade(paper_wheelset):
     assert gf.contact(0.1) == pytest.approx(
         0.1 / ws.half_mass + gf.modes.greens_function(0.1), rel=1e-12
     )
+
+
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda: Wheelset.rigid(mass=1000.0, radius=0.45),
+        lambda: Wheelset.from_modes(mass=1105.2, radius=0.43, contact_modes=[(119.0, 1e-3, 2e3)],
+                                    axle_modes=[(119.0, 1e-3, 4e3)]),
+    ],
+)
+def test_wheelset_round_trips_through_toml(make):
+    ws = make()
+    back = Wheelset.from_toml(ws.to_toml())
+    assert back.to_dict() == ws.to_dict()

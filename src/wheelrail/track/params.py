@@ -12,6 +12,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from .._toml import TomlForm
 from .._validate import positive
 
 
@@ -130,7 +131,7 @@ class Pad:
 
 
 @dataclass(frozen=True)
-class Track:
+class Track(TomlForm):
     """One rail on rail pads at spacing ``sleeper_spacing`` on a rigid base (half track).
 
     Sleepers are at ``x = n*sleeper_spacing``; positions along the track are measured from one.

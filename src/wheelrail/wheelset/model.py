@@ -15,6 +15,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from .._toml import TomlForm
 from .._validate import non_negative, positive
 from .ema import PoleEstimate, identify_modes, paper_frequency_grid
 from .measured import read_frf
@@ -25,7 +26,7 @@ _NO_MODES = ModeTable.from_rows([])
 
 
 @dataclass(frozen=True, eq=False)
-class Wheelset:
+class Wheelset(TomlForm):
     """A wheelset as the interaction model sees it (immutable).
 
     Build one with :meth:`paper`, :meth:`flexible`, :meth:`rigid`, :meth:`from_modes` or
