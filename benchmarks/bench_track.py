@@ -11,19 +11,12 @@ import argparse
 import os
 import resource
 import tempfile
-import time
 
 import numpy as np
+from _timing import clock
 
 import wheelrail as wr
 from wheelrail.track.moving import moving_harmonics
-
-
-def _timed(label, fn):
-    t0 = time.perf_counter()
-    out = fn()
-    print(f"{label:<62s} {time.perf_counter() - t0:8.2f} s")
-    return out
 
 
 def main(quick: bool) -> None:
@@ -32,22 +25,22 @@ def main(quick: bool) -> None:
     f_max, df = (4000.0, 4.0) if quick else (4000.0, 0.5)
     freq = np.linspace(10.0, 4000.0, 8000)
     moving_harmonics(track, speed, [1.0, 2.0], (0.0,), 2)  # compile the kernel first
-    _timed("stationary receptance, 8000 frequencies (transfer matrices)",
+    clock("stationary receptance, 8000 frequencies (transfer matrices)",
            lambda: wr.track_receptance(track, freq))
     n = int(f_max / df) + 1
-    _timed(f"Q_j: {n} frequencies x 31 harmonics x 3 offsets (0, +-2.5 m)",
+    clock(f"Q_j: {n} frequencies x 31 harmonics x 3 offsets (0, +-2.5 m)",
            lambda: moving_harmonics(track, speed, 2 * np.pi * np.arange(n) * df,
                                     (0.0, 2.5, -2.5), 15))
     with tempfile.TemporaryDirectory() as folder:
         os.environ["WHEELRAIL_CACHE_DIR"] = folder
-        gf = _timed(f"G^R cold: |f| <= {f_max:.0f} Hz, df = {df} Hz, j = -15..15, 3 offsets",
+        gf = clock(f"G^R cold: |f| <= {f_max:.0f} Hz, df = {df} Hz, j = -15..15, 3 offsets",
                     lambda: wr.rail_greens_function(track, speed, (0.0, 2.5, -2.5),
                                                     f_max_hz=f_max, df_hz=df))
-        _timed("G^R warm (from the cache)",
+        clock("G^R warm (from the cache)",
                lambda: wr.rail_greens_function(track, speed, (0.0, 2.5, -2.5),
                                                f_max_hz=f_max, df_hz=df))
     tau = np.arange(0.0, gf.tau_max, 6.25e-5)
-    _timed(f"G^R evaluation, {tau.size} delays x 3 offsets",
+    clock(f"G^R evaluation, {tau.size} delays x 3 offsets",
            lambda: [gf(x, 0.325, tau) for x in (0.0, 2.5, -2.5)])
     print(f"table: {gf.g.nbytes / 1e6:.0f} MB of harmonics in time, {gf.q.nbytes / 1e6:.0f} MB "
           f"of Q_j; non-causal leakage {np.round(gf.noncausal, 4)}")

@@ -13,9 +13,9 @@ from __future__ import annotations
 
 import os
 import tempfile
-import time
 
 import numpy as np
+from _timing import clock
 
 from wheelrail.wheelset.fe import AxisymmetricFE
 from wheelrail.wheelset.flexible import FlexibleWheelset
@@ -27,16 +27,9 @@ SPEED = 400 / 3.6
 GRID = np.concatenate([np.arange(10.0, 2000.0, 0.5), np.arange(2000.0, 4000.0 + 1e-9, 1.0)])
 
 
-def _clock(label, fn):
-    t = time.perf_counter()
-    out = fn()
-    print(f"{label:<46s} {time.perf_counter() - t:8.2f} s")
-    return out
-
-
 def staged(ws: FlexibleWheelset) -> None:
     g: WheelsetGeometry = ws.geometry
-    mesh = _clock("mesh (gmsh, quadratic triangles)", lambda: mesh_wheelset(g, ws.mesh_size))
+    mesh = clock("mesh (gmsh, quadratic triangles)", lambda: mesh_wheelset(g, ws.mesh_size))
     fe = AxisymmetricFE(mesh, ws.young, ws.poisson, ws.density)
 
     def matrices():
@@ -44,19 +37,19 @@ def staged(ws: FlexibleWheelset) -> None:
         for m in range(ws.orders + 1):
             fe.stiffness(m), fe.stress_stiffening(m)
 
-    _clock(f"FE matrices, orders 0..{ws.orders}", matrices)
-    reds = _clock(
+    clock(f"FE matrices, orders 0..{ws.orders}", matrices)
+    reds = clock(
         f"modal reduction (modes to {ws.f_cut_hz:.0f} Hz)",
         lambda: [reduce_order(fe, m, ws.f_cut_hz) for m in range(ws.orders + 1)],
     )
     omega = SPEED / g.rolling_radius
-    sets = _clock(
+    sets = clock(
         "poles and residues at 400 km/h",
         lambda: [s for m, r in enumerate(reds)
                  for s in order_poles(r, m, omega, ws.loss_factor, ws.stress_stiffening)],
     )
     rigid = {"contact": float(reds[1]["rigid_c"]), "axle": float(reds[1]["rigid_o"])}
-    _clock(
+    clock(
         f"Q^W and Q^O on the paper grid ({GRID.size} freqs)",
         lambda: [receptance_from_poles(sets, rigid, omega, GRID, k) for k in ("contact", "axle")],
     )
@@ -71,11 +64,11 @@ def chain(ws_kwargs: dict) -> None:
         return ws.receptance(GRID, SPEED), ws.receptance(GRID, SPEED, "axle")
 
     os.environ["WHEELRAIL_CACHE_DIR"] = "off"
-    _clock("whole chain, no cache", run)
+    clock("whole chain, no cache", run)
     with tempfile.TemporaryDirectory() as tmp:
         os.environ["WHEELRAIL_CACHE_DIR"] = tmp
-        _clock("whole chain, cold cache (builds and stores)", run)
-        _clock("whole chain, from the cache", run)
+        clock("whole chain, cold cache (builds and stores)", run)
+        clock("whole chain, from the cache", run)
 
 
 if __name__ == "__main__":
