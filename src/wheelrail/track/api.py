@@ -6,7 +6,7 @@ import numpy as np
 
 from .._validate import finite, finite_array, non_negative
 from .greens import RailGreensFunction, rail_greens_function
-from .moving import check_speed, moving_receptance
+from .moving import moving_receptance
 from .params import Track
 from .stationary import stationary_receptance
 
@@ -42,7 +42,6 @@ def track_receptance(
         raise ValueError(f"track must be a wheelrail.Track, got {type(track).__name__}")
     freq = finite_array("freq_hz", freq_hz, "Hz")
     speed = non_negative("speed", speed, "m/s")
-    check_speed(track, speed)
     p = finite("load_position", load_position, "m")
     x = finite("offset", offset, "m")
     omega = 2 * np.pi * freq

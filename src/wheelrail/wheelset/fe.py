@@ -202,18 +202,21 @@ class AxisymmetricFE:
     @cached_property
     def _stiffness_parts(self) -> tuple[sp.csr_matrix, sp.csr_matrix, sp.csr_matrix]:
         Ba, Bb = self._strain_ops
-        D = self.elasticity
-        kab = self._bilinear(Ba, D, Bb)
+        return self._parts_in_m(Ba, self.elasticity, Bb)
+
+    def _parts_in_m(self, A, D, B) -> tuple[sp.csr_matrix, sp.csr_matrix, sp.csr_matrix]:
+        """Assembled ``(A'DA, A'DB + B'DA, B'DB)``: an operator ``A + m*B`` gives the form
+        ``P0 + m*P1 + m^2*P2`` (see :func:`_in_m`)."""
+        kab = self._bilinear(A, D, B)
         return (
-            self._assemble(self._bilinear(Ba, D, Ba)),
+            self._assemble(self._bilinear(A, D, A)),
             self._assemble(kab + kab.transpose(0, 2, 1)),
-            self._assemble(self._bilinear(Bb, D, Bb)),
+            self._assemble(self._bilinear(B, D, B)),
         )
 
     def stiffness(self, m: int) -> sp.csr_matrix:
         """Stiffness ``K_m`` (N/m) of order ``m`` (real symmetric, unconstrained)."""
-        K0, K1, K2 = self._stiffness_parts
-        return (K0 + m * K1 + (m * m) * K2).tocsr()
+        return _in_m(self._stiffness_parts, m)
 
     @cached_property
     def _scalar_mass(self) -> np.ndarray:
@@ -272,17 +275,11 @@ class AxisymmetricFE:
         for i in range(3):
             Sig[..., 3 * i : 3 * i + 3, 3 * i : 3 * i + 3] = sig
         Ga, Gb = self._gradient_ops
-        kab = self._bilinear(Ga, Sig, Gb)
-        return (
-            self._assemble(self._bilinear(Ga, Sig, Ga)),
-            self._assemble(kab + kab.transpose(0, 2, 1)),
-            self._assemble(self._bilinear(Gb, Sig, Gb)),
-        )
+        return self._parts_in_m(Ga, Sig, Gb)
 
     def stress_stiffening(self, m: int) -> sp.csr_matrix:
         """``K_sigma,m`` at ``Omega_y = 1 rad/s`` (N/m per (rad/s)^2); multiply by ``Omega_y^2``."""
-        S0, S1, S2 = self._stress_parts
-        return (S0 + m * S1 + (m * m) * S2).tocsr()
+        return _in_m(self._stress_parts, m)
 
     # ------------------------------------------------------------ constraints and loads
     def constraint(self, m: int) -> sp.csc_matrix:
@@ -342,3 +339,9 @@ class AxisymmetricFE:
     def response_row(self) -> np.ndarray:
         """Row reading ``U_r`` at the contact node (downwards at the bottom of the tread)."""
         return self.contact_load()
+
+
+def _in_m(parts, m: int) -> sp.csr_matrix:
+    """``P0 + m*P1 + m^2*P2`` for the parts of :meth:`AxisymmetricFE._parts_in_m`."""
+    p0, p1, p2 = parts
+    return (p0 + m * p1 + (m * m) * p2).tocsr()
