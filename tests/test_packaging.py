@@ -93,6 +93,20 @@ def test_citation_names_the_paper():
         assert f"family-names: {family}" in text
 
 
+#: Loaded only by the functions that need them: plotting, distributed sweeps, peak finding and
+#: the EMA fit, result datasets (xarray and the pandas it brings), spline interpolation.
+LAZY_MODULES = ("matplotlib", "dask", "distributed", "scipy.signal", "scipy.optimize",
+                "scipy.interpolate", "scipy.stats", "xarray", "pandas", "gmsh", "sdypy", "pyuff",
+                "typer", "rich")
+
+
+def test_import_leaves_heavy_optional_modules_unloaded():
+    code = ("import sys, wheelrail; "
+            f"print(' '.join(m for m in {LAZY_MODULES!r} if m in sys.modules))")
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                            check=True, timeout=120)
+    assert result.stdout.split() == []
+
 def _run(args, *, cwd, env, check=True, timeout=600):
     result = subprocess.run(args, cwd=cwd, env=env, capture_output=True, text=True,
                             timeout=timeout)

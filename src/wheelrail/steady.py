@@ -44,9 +44,9 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
 from . import cache
 from .contact import hertz_constant, hertz_stiffness
@@ -56,6 +56,9 @@ from .track.greens import _roll_off
 from .track.moving import Quadrature, moving_harmonics
 from .wheelset import wheelset_greens_functions
 from .wheelset.modal import rigid_receptance
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 _SCHEMA = 1  # bump when the meaning of the cached rail table changes
 _TAPER = 0.05  # the rail Green's function's default roll-off (wheelrail.track.greens)
@@ -211,6 +214,8 @@ def steady_state(sc: Scenario, *, bays: int | None = None) -> xr.Dataset:
         "rotating": int(sc.rotating),
         "rail_period_bays": max(harm.bays.values(), default=0),  # 0: no rail irregularity
     }
+    import xarray as xr
+
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 

@@ -7,8 +7,6 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-from scipy.fft import irfft, next_fast_len
-from scipy.interpolate import CubicHermiteSpline
 
 from .._validate import finite_array, positive
 from .base import Excitation, check_side, wheel_radius
@@ -173,6 +171,10 @@ def band_numbers(wavelengths_m) -> np.ndarray:
 @lru_cache(maxsize=8)
 def _periodic_profile(levels_db, wavelengths_m, seed, period, lines_per_band):
     """The profile over one period, a periodic piecewise-cubic function of ``x`` (m)."""
+    # imported on first use: scipy.interpolate pulls in scipy.optimize, too slow for every import
+    from scipy.fft import irfft, next_fast_len
+    from scipy.interpolate import CubicHermiteSpline
+
     orders, amplitude, phase = _lines(levels_db, wavelengths_m, seed, period, lines_per_band)
     points = next_fast_len(_POINTS_PER_WAVELENGTH * int(orders.max()), real=True)
     spectrum = np.zeros(points // 2 + 1, dtype=complex)

@@ -22,9 +22,9 @@ is recorded in the result's attributes (``rail_cross_coupling``).
 from __future__ import annotations
 
 from importlib.metadata import PackageNotFoundError, version
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
 from ..contact import hertz_constant, hertz_stiffness
 from ..excitation import irregularity
@@ -33,6 +33,9 @@ from ..track.api import rail_greens_function
 from ..wheelset import wheelset_greens_functions
 from .convolution import OnlineSchedule, solve_block
 from .kernels import memory_fade, rail_weights, wheel_recursion
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 
 def simulate(sc: Scenario, *, leaf_steps: int = 64, transfer_tolerance: float = 1e-4) -> xr.Dataset:
@@ -273,6 +276,8 @@ class _WheelTerms:
 
 
 def _dataset(sc, t, pos, contact_force, w_rail, w_wheel, touching, rough, p0, rail) -> xr.Dataset:
+    import xarray as xr
+
     L = sc.track.sleeper_spacing
     first = int(np.ceil(pos[:, 0].min() / L - 1e-9))
     last = int(np.floor(pos[:, -1].max() / L + 1e-9))

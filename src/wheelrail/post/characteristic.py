@@ -13,7 +13,6 @@ where the system would resonate, and those dips are the characteristic frequenci
 from __future__ import annotations
 
 import numpy as np
-from scipy.signal import find_peaks
 
 from .._validate import finite_array, positive
 from ..contact import hertz_stiffness
@@ -129,6 +128,8 @@ def characteristic_frequencies(
                                                 load_position=x[j], offset=x[l] - x[j])
     sv = np.linalg.svd(matrix, compute_uv=False)[:, -1]
     level = 20.0 * np.log10(sv)
+    from scipy.signal import find_peaks  # on first use: scipy.signal is slow to import
+
     dips, _ = find_peaks(-level, prominence=prominence_db)
     return sv, [float(freq[i]) for i in dips]
 

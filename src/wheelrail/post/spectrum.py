@@ -10,11 +10,14 @@ from a results dataset of :func:`wheelrail.simulate` or :func:`wheelrail.steady_
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
 from .._validate import positive
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 WINDOWS = ("none", "hann", "exponential")
 # Sample positions are a_k + c*t_n in floating point: a sample meant to sit on a sleeper may miss
@@ -144,6 +147,8 @@ def force_spectrum(
     }
     if window == "exponential":
         attrs.update(decay_db=float(decay_db), decay_time=float(decay_time))
+    import xarray as xr
+
     freq = xr.Variable("freq_hz", np.fft.rfftfreq(nfft, dt), {"units": "Hz"})
     return xr.DataArray(
         amplitude, dims="freq_hz", coords={"freq_hz": freq}, name="force_amplitude", attrs=attrs

@@ -33,8 +33,6 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.optimize import least_squares
-from scipy.signal import find_peaks
 
 from .. import paper
 from .._validate import non_negative, positive
@@ -146,6 +144,8 @@ def identify_poles(
         f_ind, ind = freq, np.abs(q2)
     else:
         raise ValueError(f"indicator must be 'slope' or 'magnitude', got {indicator!r}")
+    from scipy.signal import find_peaks  # on first use: scipy.signal is slow to import
+
     peaks, _ = find_peaks(np.log(ind), prominence=prominence)
     if peaks.size == 0:
         raise ValueError("no resonance peak found in the receptance; lower `prominence`?")
@@ -380,6 +380,8 @@ def _refine(f_band, q_band, f0, z0, f_fixed, z_fixed):
         return (design @ coef - rhs) / scale
 
     x0 = np.zeros(2 * f0.size)
+    from scipy.optimize import least_squares  # on first use, as scipy.signal above
+
     sol = least_squares(residual, x0, method="lm", xtol=1e-12, ftol=1e-14)
     f, z = unpack(sol.x)
     design, coef = solve(sol.x)
