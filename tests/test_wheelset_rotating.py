@@ -28,14 +28,14 @@ def ws():
 
 
 def _match(ws, m, f):
-    rows = [r for r in ws.resonance_pairs(kmh_to_ms(400)) if r["m"] == m]
-    return min(rows, key=lambda r: abs(r["f0_hz"] - f))
+    rows = [r for r in ws.resonance_pairs(kmh_to_ms(400)) if r.m == m]
+    return min(rows, key=lambda r: abs(r.f0_hz - f))
 
 
 def test_non_rotating_frequencies_against_table2(ws):
     print("\n m   paper (Hz)   ours (Hz)   difference")
     for m, f in TABLE2:
-        ours = _match(ws, m, f)["f0_hz"]
+        ours = _match(ws, m, f).f0_hz
         print(f"{m:2d} {f:10.1f} {ours:11.1f} {100 * (ours / f - 1):+9.1f} %")
         assert abs(ours / f - 1) < (0.05 if f == 119.0 else 0.10)
     nat = ws.natural_frequencies()
@@ -51,27 +51,27 @@ def test_split_resonances_follow_table2_pattern(ws, kmh):
     print(" m  f0 (Hz) zeta0(%)  lower (Hz) zeta(%)    upper (Hz) (split) zeta(%)")
     for m, f in TABLE2:
         r = _match(ws, m, f)
-        r = [x for x in ws.resonance_pairs(kmh_to_ms(kmh)) if x["f0_hz"] == r["f0_hz"]][0]
-        split = r["f_upper_hz"] - r["f_lower_hz"]
-        z0, zl, zu = 100 * r["zeta0"], 100 * r["zeta_lower"], 100 * r["zeta_upper"]
+        r = [x for x in ws.resonance_pairs(kmh_to_ms(kmh)) if x.f0_hz == r.f0_hz][0]
+        split = r.f_upper_hz - r.f_lower_hz
+        z0, zl, zu = 100 * r.zeta0, 100 * r.zeta_lower, 100 * r.zeta_upper
         print(
-            f"{m:2d} {r['f0_hz']:8.1f} {z0:7.3f}   {r['f_lower_hz']:8.1f} {zl:.3f} "
-            f"({100 * (zl / z0 - 1):+.0f}%)  {r['f_upper_hz']:8.1f} ({split:.1f}) {zu:.3f} "
+            f"{m:2d} {r.f0_hz:8.1f} {z0:7.3f}   {r.f_lower_hz:8.1f} {zl:.3f} "
+            f"({100 * (zl / z0 - 1):+.0f}%)  {r.f_upper_hz:8.1f} ({split:.1f}) {zu:.3f} "
             f"({100 * (zu / z0 - 1):+.0f}%)"
         )
-        assert r["zeta0"] == pytest.approx(0.001, rel=1e-3)
+        assert r.zeta0 == pytest.approx(0.001, rel=1e-3)
         if m == 0:
-            assert abs(r["f_lower_hz"] / r["f0_hz"] - 1) < 1e-3
-            assert r["zeta_lower"] == pytest.approx(0.001, rel=2e-2)
+            assert abs(r.f_lower_hz / r.f0_hz - 1) < 1e-3
+            assert r.zeta_lower == pytest.approx(0.001, rel=2e-2)
             continue
-        assert r["f_lower_hz"] < r["f0_hz"] < r["f_upper_hz"]
+        assert r.f_lower_hz < r.f0_hz < r.f_upper_hz
         assert 0.0 < split < 2 * m * omega_hz
-        assert r["zeta_lower"] > 0.001 > r["zeta_upper"]
+        assert r.zeta_lower > 0.001 > r.zeta_upper
     # in rotation no resonance of the orders +-m is left at an m != 0 natural frequency, while the
     # m = 0 resonance stays where it was
     spin = ws.natural_frequencies(kmh_to_ms(kmh))
     for m, f in TABLE2:
-        f0 = _match(ws, m, f)["f0_hz"]
+        f0 = _match(ws, m, f).f0_hz
         near = [k for k, x in spin if abs(k) == m and abs(x / f0 - 1) < 1e-3]
         assert (len(near) > 0) == (m == 0), (m, f0, near)
 
@@ -144,14 +144,14 @@ def test_rotor_beam_reference_agrees_on_the_first_bending_pair(ws):
     print("\n km/h  FE lower/upper (split)   beam backward/forward (split)")
     f0 = _match(ws, 1, 119.0)
     b0, _ = first_bending_pair(ws.geometry, 0.0)
-    assert b0 == pytest.approx(f0["f0_hz"], rel=0.10)
+    assert b0 == pytest.approx(f0.f0_hz, rel=0.10)
     for kmh in (200.0, 400.0):
-        r = [x for x in ws.resonance_pairs(kmh_to_ms(kmh)) if x["f0_hz"] == f0["f0_hz"]][0]
+        r = [x for x in ws.resonance_pairs(kmh_to_ms(kmh)) if x.f0_hz == f0.f0_hz][0]
         bb, bf = first_bending_pair(ws.geometry, kmh_to_ms(kmh) / ws.radius)
-        fe_split, beam_split = r["f_upper_hz"] - r["f_lower_hz"], bf - bb
+        fe_split, beam_split = r.f_upper_hz - r.f_lower_hz, bf - bb
         print(
-            f"{kmh:5.0f}  {r['f_lower_hz']:.1f}/{r['f_upper_hz']:.1f} ({fe_split:.1f})      "
-            f"{bb:.1f}/{bf:.1f} ({beam_split:.1f})   at rest FE {f0['f0_hz']:.1f}, beam {b0:.1f}"
+            f"{kmh:5.0f}  {r.f_lower_hz:.1f}/{r.f_upper_hz:.1f} ({fe_split:.1f})      "
+            f"{bb:.1f}/{bf:.1f} ({beam_split:.1f})   at rest FE {f0.f0_hz:.1f}, beam {b0:.1f}"
         )
         assert beam_split == pytest.approx(fe_split, rel=0.10)
 

@@ -11,19 +11,32 @@ from __future__ import annotations
 import difflib
 import tomllib
 from collections.abc import Iterable, Mapping
+from typing import Any, Protocol, TypeVar
 
 import tomli_w
+
+
+class _DictForm(Protocol):
+    """What :class:`TomlForm` builds on: a class that converts to and from a plain dict."""
+
+    def to_dict(self) -> dict: ...
+
+    @classmethod
+    def from_dict(cls, data: dict) -> Any: ...
+
+
+_Form = TypeVar("_Form", bound=_DictForm)
 
 
 class TomlForm:
     """Adds ``to_toml()`` / ``from_toml()`` on top of ``to_dict()`` / ``from_dict()``."""
 
-    def to_toml(self) -> str:
+    def to_toml(self: _DictForm) -> str:
         """The object as a TOML document (every field written, nothing left to defaults)."""
         return tomli_w.dumps(self.to_dict())
 
     @classmethod
-    def from_toml(cls, text: str):
+    def from_toml(cls: type[_Form], text: str) -> _Form:
         """Inverse of :meth:`to_toml`; bad keys and values raise ``ValueError`` naming them."""
         try:
             data = tomllib.loads(text)

@@ -8,6 +8,7 @@ import time
 from collections.abc import Callable
 from dataclasses import asdict
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -16,9 +17,10 @@ from ..contact import hertz_stiffness
 from ..interaction import simulate
 from ..post.characteristic import characteristic_frequencies
 from ..post.figures import FIGURE_OFFSETS, figures_from_greens
+from ..scenario import Scenario
 from ..track.api import rail_greens_function, track_receptance
 from ..track.params import Track
-from ..wheelset import Wheelset, wheelset_greens_functions
+from ..wheelset import FlexibleWheelset, Wheelset, wheelset_greens_functions
 from ..wheelset.modal import rigid_receptance
 from . import cases, figures, html
 from .findings import (
@@ -32,6 +34,9 @@ from .findings import (
     secondary_impacts,
 )
 from .table import Row, rows_from_pairs
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 #: the paper's characteristic frequencies, Hz (Figs. 17, 20)
 PAPER_DIPS_ONE = (68.0, 93.0, 147.0, 337.0, 367.0, 907.0)
@@ -82,12 +87,12 @@ def build_paper_report(out: Path, *, progress: Progress | None = None,
               ("fig6_rail_greens_x0.png", "Fig. 6: the rail's moving Green's function, x' = 0"),
               ("fig7_rail_greens_x5.png", "Fig. 7: the rail's moving Green's function, x' = 5 m")]
     rows += _track_rows(track_numbers, ws)
-    if not quick:
+    if isinstance(ws, FlexibleWheelset):  # the full report's wheelset, not the quick rigid one
         say("wheelset figures (Figs. 3, 5, 8, 9) and Table 2")
         shown += _wheelset_figures(ws, out)
         rows += _table2_rows(ws)
 
-    runs = {}
+    runs: dict[tuple[str, bool], xr.Dataset] = {}
     for name, builder in _case_builders(ws, quick).items():
         for rotating in (True, False):
             if quick and not rotating:  # a rigid wheel is the same rotating or not
@@ -114,9 +119,9 @@ def build_paper_report(out: Path, *, progress: Progress | None = None,
     return index
 
 
-def _case_builders(ws: Wheelset, quick: bool) -> dict[str, Callable]:
+def _case_builders(ws: Wheelset, quick: bool) -> dict[str, Callable[..., Scenario]]:
     res = None if quick else cases.resonant_wavelengths(ws)
-    builders = {
+    builders: dict[str, Callable[..., Scenario]] = {
         "parametric": lambda r: cases.parametric(wheelset=ws, rotating=r),
         "polygon": lambda r: cases.polygon(wheelset=ws, rotating=r),
         "polygon, linear contact": lambda r: cases.polygon(wheelset=ws, rotating=r,
@@ -136,7 +141,7 @@ def _case_builders(ws: Wheelset, quick: bool) -> dict[str, Callable]:
     return builders
 
 
-def _wheelset_figures(ws: Wheelset, out: Path) -> list[tuple[str, str]]:
+def _wheelset_figures(ws: FlexibleWheelset, out: Path) -> list[tuple[str, str]]:
     from . import wheelset_figures as wf
 
     wf.mesh_figure(ws, out / "fig3_mesh.png")
@@ -265,7 +270,7 @@ def _track_rows(numbers: dict, ws: Wheelset) -> list[Row]:
     return rows
 
 
-def _table2_rows(ws) -> list[Row]:
+def _table2_rows(ws: FlexibleWheelset) -> list[Row]:
     pairs = {kmh: ws.resonance_pairs(paper.kmh_to_ms(kmh)) for kmh in paper.SPEEDS_KMH}
     return rows_from_pairs(paper.TABLE_2, pairs)
 
@@ -285,8 +290,9 @@ def _interaction_rows(runs, ws: Wheelset, quick: bool) -> list[Row]:
         rows.append(Row("parametric: line where rotation matters most (2c/L)", 342.0,
                         (1 + int(np.argmax(change))) * fs, "Hz",
                         f"level change there {max(change):.1f} dB"))
+    if isinstance(ws, FlexibleWheelset):
         rows.append(Row("parametric: rotating resonance near 2c/L (Table 2: 340 Hz)", 340.0,
-                        _nearest([p["f_lower_hz"] for p in ws.resonance_pairs(paper.SPEED)],
+                        _nearest([p.f_lower_hz for p in ws.resonance_pairs(paper.SPEED)],
                                  340.0), "Hz", "Section 4.1"))
     top, bottom = extremes_in_bay(rot, (130, 150))
     rows.append(Row("parametric: position of the force maximum in the bay (0: above a sleeper)",

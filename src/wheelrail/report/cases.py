@@ -135,9 +135,9 @@ def resonant_wavelengths(wheelset: Wheelset | None = None,
         raise ValueError("resonant_wavelengths needs a flexible wheelset (Wheelset.paper()), got "
                          f"{type(ws).__name__}")
     paper_m2 = next(row.f0_hz for row in paper.TABLE_2 if row.m == 2)
-    pair = min((p for p in ws.resonance_pairs(speed) if p["m"] == 2),
-               key=lambda p: abs(p["f0_hz"] - paper_m2))
-    up, still = float(pair["f_upper_hz"]), float(pair["f0_hz"])
+    pair = min((p for p in ws.resonance_pairs(speed) if p.m == 2),
+               key=lambda p: abs(p.f0_hz - paper_m2))
+    up, still = float(pair.f_upper_hz), float(pair.f0_hz)
     return ResonantWavelengths(up, speed / up, still, speed / still)
 
 

@@ -54,7 +54,7 @@ def line_contrast_db(spec: xr.DataArray, f_hz: float, half_width: float = 2.0,
     ``half_width`` Hz of it, of the level from the mean level at ``f_hz +- side_hz``.  Positive
     for a peak; negative where the line is in antiphase with a broadband response and shows as a
     notch (as the sleeper lines often do in an impact's spectrum)."""
-    level = 20.0 * np.log10(np.maximum(spec, 1e-12))
+    level = spec.copy(data=20.0 * np.log10(np.maximum(spec.values, 1e-12)))
     near = level.where(abs(level.freq_hz - f_hz) <= half_width, drop=True).values
     if near.size == 0:
         raise ValueError(f"no spectral bin within {half_width} Hz of {f_hz} Hz")

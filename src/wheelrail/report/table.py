@@ -45,23 +45,23 @@ def rows_from_pairs(table2, pairs: dict) -> list[Row]:
     frequency at rest, with its split resonances and damping ratios.
 
     ``table2`` is :data:`wheelrail.paper.TABLE_2`; ``pairs`` maps km/h (200, 400) to
-    ``FlexibleWheelset.resonance_pairs`` at that speed."""
+    ``FlexibleWheelset.resonance_pairs`` (lists of ``ResonancePair``) at that speed."""
     rows = []
     for entry in table2:
-        ours = {kmh: min((p for p in found if p["m"] == entry.m),
-                         key=lambda p: abs(p["f0_hz"] - entry.f0_hz))
+        ours = {kmh: min((p for p in found if p.m == entry.m),
+                         key=lambda p: abs(p.f0_hz - entry.f0_hz))
                 for kmh, found in pairs.items()}
         label = f"Table 2, m = {entry.m}, {entry.f0_hz:g} Hz"
         rows.append(Row(f"{label}: natural frequency at rest", entry.f0_hz,
-                        ours[400.0]["f0_hz"], "Hz", "Table 2"))
+                        ours[400.0].f0_hz, "Hz", "Table 2"))
         for kmh, f_pair, z_pair in ((200.0, entry.f200_hz, entry.zeta200),
                                     (400.0, entry.f400_hz, entry.zeta400)):
             p = ours[kmh]
-            sides = (("lower", 0), ("upper", 1)) if entry.m else (("", 0),)
-            for side, i in sides:
-                name = f"{label}: {side + ' ' if side else ''}resonance at {kmh:.0f} km/h"
-                rows.append(Row(name, f_pair[i], float(p[f"f_{side or 'lower'}_hz"]), "Hz",
-                                "Table 2"))
+            lower, upper = (p.f_lower_hz, p.zeta_lower), (p.f_upper_hz, p.zeta_upper)
+            sides = (("lower ", lower), ("upper ", upper)) if entry.m else (("", lower),)
+            for i, (side, (f_ours, zeta_ours)) in enumerate(sides):
+                name = f"{label}: {side}resonance at {kmh:.0f} km/h"
+                rows.append(Row(name, f_pair[i], f_ours, "Hz", "Table 2"))
                 rows.append(Row(name.replace("resonance", "damping ratio"), 100 * z_pair[i],
-                                100 * float(p[f"zeta_{side or 'lower'}"]), "%", "Table 2"))
+                                100 * zeta_ours, "%", "Table 2"))
     return rows

@@ -13,13 +13,19 @@ import numpy as np
 
 from ..paper import SPEED, SPEEDS_KMH, frequency_grid, kmh_to_ms
 from ..post.figures import pyplot
-from ..wheelset import Wheelset, ema_fit, reconstruction_error, wheelset_receptance
+from ..wheelset import (
+    FlexibleWheelset,
+    Wheelset,
+    ema_fit,
+    reconstruction_error,
+    wheelset_receptance,
+)
 
 #: line style per speed (km/h) in Fig. 9, as the paper's legend: solid, dashed, dash-dotted
 GREENS_STYLES = {0: "-", 200: "--", 400: "-."}
 
 
-def mesh_figure(ws: Wheelset, path: Path) -> None:
+def mesh_figure(ws: FlexibleWheelset, path: Path) -> None:
     """Fig. 3: the 2-D FE mesh of the half cross-section with the contact and axle-box points."""
     import matplotlib.tri as mtri
 

@@ -3,7 +3,9 @@
 Public surface: :class:`Wheelset`, the protocol every kind implements, with its constructors
 ``Wheelset.paper()``, ``.flexible(...)``, ``.rigid(...)``, ``.from_modes(...)`` and
 ``.from_measured(...)``; the kinds :class:`RigidWheelset`, :class:`ModalWheelset` and
-:class:`FlexibleWheelset` (the rotating FE model, shaped by a :class:`WheelsetGeometry`);
+:class:`FlexibleWheelset` (the rotating FE model, shaped by a :class:`WheelsetGeometry`, with
+its :class:`Mesh`, the :class:`ReducedOrder` matrices of each circumferential order, the
+:class:`PoleSet` s they give in rotation and the Table 2 :class:`ResonancePair` s);
 :func:`wheelset_receptance` (``Q^W``, ``Q^O``) and :func:`wheelset_greens_functions`, which
 returns :class:`WheelsetGreensFunctions` (``G^W``, ``G^O`` of Eqs. 4 and 6) built from
 :class:`ModeTable` s (Eq. 2).  The paper's identification route is :func:`ema_fit`
@@ -22,19 +24,25 @@ from .ema import (
     identify_poles,
     reconstruction_error,
 )
-from .flexible import FlexibleWheelset
+from .flexible import FlexibleWheelset, ResonancePair
 from .geometry import WheelsetGeometry
 from .measured import MeasuredReceptance, read_frf
+from .mesh import Mesh
 from .modal import ModeTable, WheelsetGreensFunctions
+from .rotating import PoleSet, ReducedOrder
 
 __all__ = [
     "EmaFit",
     "FlexibleWheelset",
     "MeasuredReceptance",
+    "Mesh",
     "ModalWheelset",
     "ModeTable",
     "PoleEstimate",
+    "PoleSet",
     "ReconstructionError",
+    "ReducedOrder",
+    "ResonancePair",
     "RigidWheelset",
     "Wheelset",
     "WheelsetGeometry",

@@ -17,7 +17,7 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 from collections.abc import Iterable
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
@@ -56,8 +56,6 @@ class Wheelset(TomlForm, ABC):
     """
 
     kind: ClassVar[str]
-    mass: float
-    radius: float
     _kinds: ClassVar[dict[str, type[Wheelset]]] = {}
 
     def __init_subclass__(cls, **kwargs):
@@ -66,6 +64,15 @@ class Wheelset(TomlForm, ABC):
             Wheelset._kinds[cls.kind] = cls
 
     # ---- the protocol -------------------------------------------------------------------------
+    if TYPE_CHECKING:
+        # A kind provides these as dataclass fields or as read-only properties; declared here
+        # for the type checker only, since a property here would block a subclass's field.
+        @property
+        def mass(self) -> float: ...
+
+        @property
+        def radius(self) -> float: ...
+
     @property
     def half_mass(self) -> float:
         """``m_w``: half the wheelset mass, the rigid-body mass per wheel in Eqs. (2)-(6), kg."""

@@ -280,7 +280,7 @@ def _uniform_band(freq, q2, lo, hi):
     return f, q
 
 
-def _lscf_guess(f_band, q_band, peaks_hz, order):
+def _lscf_guess(f_band, q_band, peaks_hz, order) -> tuple[np.ndarray, np.ndarray]:
     """Initial ``(f, zeta)`` per peak from sdypy-EMA's LSCF and its stable-pole selection."""
     from sdypy import EMA
 

@@ -56,16 +56,17 @@ _W3 = 0.082851075618374
 
 
 def _dunavant6() -> tuple[np.ndarray, np.ndarray]:
-    bary, w = [], []
+    points: list[tuple[float, float, float]] = []
+    w: list[float] = []
     for a, b, wt in ((_A1, _B1, _W1), (_A2, _B2, _W2)):
         for p in ((a, b, b), (b, a, b), (b, b, a)):
-            bary.append(p)
+            points.append(p)
             w.append(wt)
     a, b, c = _C3
     for p in ((a, b, c), (a, c, b), (b, a, c), (b, c, a), (c, a, b), (c, b, a)):
-        bary.append(p)
+        points.append(p)
         w.append(_W3)
-    bary = np.array(bary)
+    bary = np.array(points)
     return bary[:, 1:], 0.5 * np.array(w)
 
 

@@ -106,6 +106,34 @@ class BuiltModel:
 
 
 @dataclass(frozen=True)
+class ResonancePair:
+    """One row of Table 2: a non-rotating mode and the two fixed-frame resonances it splits into.
+
+    Attributes
+    ----------
+    m : int
+        Circumferential order ``|m|`` of the mode.
+    f0_hz, zeta0 : float
+        Natural frequency (Hz) and damping ratio of the mode at rest.
+    A0 : float
+        Its participation factor in the contact receptance at rest, Eq. (2) (1/kg).
+    f_lower_hz, zeta_lower : float
+        The lower of the two resonances in rotation (Hz) and its damping ratio.
+    f_upper_hz, zeta_upper : float
+        The upper one; for ``m = 0`` both resonances are one and the same.
+    """
+
+    m: int
+    f0_hz: float
+    zeta0: float
+    A0: float
+    f_lower_hz: float
+    zeta_lower: float
+    f_upper_hz: float
+    zeta_upper: float
+
+
+@dataclass(frozen=True)
 class FlexibleWheelset(Wheelset):
     """A flexible rotating wheelset of revolution (immutable).
 
@@ -162,7 +190,6 @@ class FlexibleWheelset(Wheelset):
         v.positive("f_cut_hz", self.f_cut_hz, "Hz")
         v.boolean("stress_stiffening", self.stress_stiffening)
         self._check_work()
-        object.__setattr__(self, "_poles", {})
 
     def _check_work(self) -> None:
         """Refuse, before any work, a model whose build could not finish in reasonable time."""
@@ -299,6 +326,11 @@ class FlexibleWheelset(Wheelset):
             )
 
     # ------------------------------------------------------------ poles
+    @cached_property
+    def _poles(self) -> dict[float, list[PoleSet]]:
+        """The pole sets computed so far, keyed by the spin ``Omega_y`` (rad/s)."""
+        return {}
+
     def pole_sets(self, speed: float) -> list[PoleSet]:
         """Poles and residues of every order and damping branch at train speed ``speed`` (m/s)."""
         omega = self.rotation_speed(speed)
@@ -323,7 +355,7 @@ class FlexibleWheelset(Wheelset):
             p = ps.poles - ps.order * omega
             keep = ps.physical() & (p.real > 0) & (p.real <= 2 * np.pi * f_max_hz)
             for j in np.flatnonzero(keep):
-                c = twice * ps.residues[load][j] if load else 0.0
+                c = twice * ps.residues(load)[j] if load else 0.0
                 if load and c == 0.0:
                     continue  # an order this load does not excite (the axle box: only m = +-1)
                 out.append((ps.order, p[j], c))
@@ -374,18 +406,23 @@ class FlexibleWheelset(Wheelset):
         elastic = self._receptance(f, speed, load) - rigid_receptance(self.half_mass, f)
         return residual_compliance(table, f, elastic, f[-1])
 
-    def resonance_pairs(self, speed: float, f_max_hz: float = 4000.0) -> list[dict]:
+    def resonance_pairs(self, speed: float, f_max_hz: float = 4000.0) -> list[ResonancePair]:
         """Table 2: each non-rotating mode and the two fixed-frame resonances it splits into.
 
         The n-th non-rotating mode of order ``|m|`` is paired with the n-th body-frame resonance
         of the orders ``+m`` and ``-m`` (resonances of one order do not cross at these speeds).
 
+        Parameters
+        ----------
+        speed : float
+            Train speed, m/s.
+        f_max_hz : float
+            Highest natural frequency at rest listed, Hz.
+
         Returns
         -------
-        list of dict
-            ``m``, ``f0_hz``, ``zeta0``, ``A0`` (contact participation at rest), ``f_lower_hz``,
-            ``zeta_lower``, ``f_upper_hz``, ``zeta_upper`` (equal for ``m = 0``), sorted by
-            ``f0_hz``.
+        list of ResonancePair
+            Sorted by ``f0_hz``.
         """
         self._check_range(f_max_hz)
         rest = {ps.order: ps for ps in self.pole_sets(0.0) if ps.branch == 1}
@@ -394,7 +431,7 @@ class FlexibleWheelset(Wheelset):
 
         def ordered(ps: PoleSet, shift: float) -> tuple[np.ndarray, np.ndarray]:
             keep = ps.physical()
-            lam, c = ps.poles[keep], ps.residues["contact"][keep]
+            lam, c = ps.poles[keep], ps.contact_residues[keep]
             i = np.argsort(lam.real)
             return lam[i] - shift, c[i]
 
@@ -406,13 +443,13 @@ class FlexibleWheelset(Wheelset):
             hi, _ = ordered(spin[-m], -m * omega) if m > 0 else (lo, None)
             for n in np.flatnonzero(p0.real <= 2 * np.pi * f_max_hz):
                 pair = sorted((lo[n], hi[n]), key=lambda z: z.real)
-                out.append({
-                    "m": m, "f0_hz": abs(p0[n]) / (2 * np.pi), "zeta0": p0[n].imag / abs(p0[n]),
-                    "A0": float(a0[n]),
-                    "f_lower_hz": abs(pair[0]) / (2 * np.pi),
-                    "zeta_lower": pair[0].imag / abs(pair[0]),
-                    "f_upper_hz": abs(pair[1]) / (2 * np.pi),
-                    "zeta_upper": pair[1].imag / abs(pair[1]),
-                })
-        out.sort(key=lambda d: d["f0_hz"])
+                out.append(ResonancePair(
+                    m=m, f0_hz=float(abs(p0[n]) / (2 * np.pi)),
+                    zeta0=float(p0[n].imag / abs(p0[n])), A0=float(a0[n]),
+                    f_lower_hz=float(abs(pair[0]) / (2 * np.pi)),
+                    zeta_lower=float(pair[0].imag / abs(pair[0])),
+                    f_upper_hz=float(abs(pair[1]) / (2 * np.pi)),
+                    zeta_upper=float(pair[1].imag / abs(pair[1])),
+                ))
+        out.sort(key=lambda pair: pair.f0_hz)
         return out

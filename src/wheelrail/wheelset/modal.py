@@ -80,12 +80,12 @@ class ModeTable:
     @classmethod
     def from_rows(cls, rows: Iterable[tuple[float, float, float]]) -> ModeTable:
         """Build a table from ``(f_hz, zeta, A)`` rows (an empty iterable gives no modes)."""
-        rows = [tuple(r) for r in rows]
-        if any(len(r) != 3 for r in rows):
+        table = [tuple(r) for r in rows]
+        if any(len(r) != 3 for r in table):
             raise ValueError("ModeTable rows must be (f_hz, zeta, A) triples")
-        if not rows:
+        if not table:
             return cls(np.empty(0), np.empty(0), np.empty(0))
-        f, z, a = zip(*rows, strict=True)
+        f, z, a = (np.array(column, dtype=float) for column in zip(*table, strict=True))
         return cls(f, z, a)
 
     def rows(self) -> list[tuple[float, float, float]]:

@@ -42,6 +42,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from .._validate import choice
 from .fe import AxisymmetricFE
 
 #: frequency scale of the companion matrices (rad/s); keeps their blocks O(1)
@@ -188,15 +189,22 @@ class PoleSet:
     branch : int
         ``+1`` or ``-1``: the sign of ``omega_b`` this set is valid for.
     poles : ndarray
-        Body-frame poles ``lambda_j`` (rad/s, complex).
-    residues : dict of str to ndarray
-        ``"contact"`` / ``"axle"``: residues ``c_j`` of ``e^T A^-1 f`` (m/N rad/s).
+        Body-frame poles ``lambda_j`` (rad/s, complex), shape ``(n,)``.
+    contact_residues, axle_residues : ndarray
+        Residues ``c_j`` of ``e^T A^-1 f`` (m/N rad/s, complex), shape ``(n,)``: entry ``j``
+        belongs to ``poles[j]``, for the load at the contact point and at the axle box.
     """
 
     order: int
     branch: int
     poles: np.ndarray
-    residues: dict
+    contact_residues: np.ndarray
+    axle_residues: np.ndarray
+
+    def residues(self, load: str) -> np.ndarray:
+        """The residues for ``load`` (``"contact"`` or ``"axle"``), aligned with :attr:`poles`."""
+        at_contact = choice("load", load, ("contact", "axle")) == "contact"
+        return self.contact_residues if at_contact else self.axle_residues
 
     def physical(self) -> np.ndarray:
         """Mask of the poles that are resonances of this branch (``sign(Re lambda) = branch``)."""
@@ -232,10 +240,8 @@ def order_poles(
     Psi_inv = np.linalg.solve(Psi, np.eye(2 * k))
     left = red.ec @ Psi[:k]
     lam_p = mu * _SCALE
-    res_p = {
-        "contact": -left * (Psi_inv[:, k:] @ red.fc) / _SCALE,
-        "axle": -left * (Psi_inv[:, k:] @ red.fo) / _SCALE,
-    }
+    res_contact = -left * (Psi_inv[:, k:] @ red.fc) / _SCALE
+    res_axle = -left * (Psi_inv[:, k:] @ red.fo) / _SCALE
     # The other three sets follow from this one: the branch omega_b < 0 has K*(1 - i*eta), i.e.
     # P_-(w) = conj(P_+(conj w)) (conjugate poles and residues); order -m has -S, i.e.
     # P_-m(w) = P_m(-w) (negated poles and residues).
@@ -251,7 +257,8 @@ def order_poles(
                     order=sign * m,
                     branch=branch,
                     poles=tr(lam_p),
-                    residues={key: tr(val) for key, val in res_p.items()},
+                    contact_residues=tr(res_contact),
+                    axle_residues=tr(res_axle),
                 )
             )
     return out
@@ -283,6 +290,6 @@ def receptance_from_poles(
         sel = np.where(wb >= 0, 1, -1) == ps.branch
         if not np.any(sel):
             continue
-        terms = ps.residues[load][None, :] / (wb[sel, None] - ps.poles[None, :])
+        terms = ps.residues(load)[None, :] / (wb[sel, None] - ps.poles[None, :])
         Q[sel] += terms.sum(axis=1)
     return Q
