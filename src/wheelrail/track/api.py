@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 
 from .. import paper
-from .._validate import finite, finite_array, integer, non_negative
+from .._validate import finite_array, integer, non_negative
 from .greens import RailGreensFunction, rail_greens_function
-from .moving import moving_receptance
+from .moving import moving_harmonics
 from .params import Track
 from .stationary import stationary_receptance
 
@@ -19,8 +19,8 @@ def track_receptance(
     freq_hz,
     *,
     speed: float = 0.0,
-    load_position: float | None = None,
-    offset: float = 0.0,
+    load_position=None,
+    offset=0.0,
     harmonics: int = paper.RAIL_HARMONICS,
 ) -> np.ndarray:
     """Rail receptance, m/N, positive downwards, ``exp(+i*omega*t)``.
@@ -38,26 +38,53 @@ def track_receptance(
         Frequencies, Hz, any shape; may be negative (the complex conjugate of ``|f|``).
     speed : float
         Load speed, m/s.
-    load_position : float, optional
+    load_position : array_like, optional
         ``p``, m from a sleeper; ``None`` (default): mid-span, ``0.5 * track.sleeper_spacing``.
-    offset : float
-        ``x'``, m ahead of the load.
+    offset : array_like
+        ``x'``, m ahead of the load; broadcast against ``load_position``.
     harmonics : int
         ``J`` (moving load only; the paper: 15).
 
     Returns
     -------
     ndarray of complex
-        The receptance, the shape of ``freq_hz``.
+        The receptance, shape ``freq_hz.shape + np.broadcast_shapes(load_position.shape,
+        offset.shape)``: the frequencies first, then one entry per pair of load position and
+        offset.  Scalar positions give the shape of ``freq_hz``.
+
+    Notes
+    -----
+    For ``speed > 0`` the harmonics of every distinct ``offset`` come from one wavenumber
+    quadrature whose adaptive refinement serves all of them together, so a result for several
+    offsets agrees with separate scalar calls to within the quadrature's tolerance (of order
+    1e-4 of the driving-point receptance), and exactly for one offset and any load positions.
+    The loads are computed one after another: the cost grows with the number of positions.
     """
     if not isinstance(track, Track):
         raise ValueError(f"track must be a wheelrail.Track, got {type(track).__name__}")
     freq = finite_array("freq_hz", freq_hz, "Hz")
     speed = non_negative("speed", speed, "m/s")
-    p = track.mid_span if load_position is None else finite("load_position", load_position, "m")
-    x = finite("offset", offset, "m")
+    p = finite_array("load_position", track.mid_span if load_position is None else load_position,
+                     "m")
+    x = finite_array("offset", offset, "m")
+    try:
+        p, x = np.broadcast_arrays(p, x)
+    except ValueError:
+        raise ValueError(
+            f"load_position (shape {p.shape}) and offset (shape {x.shape}) do not broadcast "
+            "together; give arrays of one shape, or a scalar for either"
+        ) from None
     harmonics = integer("harmonics", harmonics, 0)
-    omega = 2 * np.pi * freq
+    omega = 2 * np.pi * freq.ravel()
+    out = np.empty((omega.size, p.size), dtype=complex)
     if speed == 0.0:
-        return stationary_receptance(track, omega, p + x, p)
-    return moving_receptance(track, speed, omega.ravel(), x, p, harmonics).reshape(freq.shape)
+        for k, (p_k, x_k) in enumerate(zip(p.ravel(), x.ravel(), strict=True)):
+            out[:, k] = stationary_receptance(track, omega, p_k + x_k, p_k)
+    else:
+        offsets, which = np.unique(x.ravel(), return_inverse=True)
+        q = moving_harmonics(track, speed, omega, offsets, harmonics)
+        js = np.arange(-harmonics, harmonics + 1)
+        for k, (p_k, i) in enumerate(zip(p.ravel(), which, strict=True)):
+            # Q(x', p) = sum_j exp(-2*pi*i*j*p/L) Q_j(x'), as moving_receptance
+            out[:, k] = q[..., i] @ np.exp(-2j * np.pi * js * p_k / track.sleeper_spacing)
+    return out.reshape(freq.shape + p.shape)
