@@ -93,12 +93,9 @@ class AxisymmetricFE:
     ----------
     mesh : Mesh
         Quadratic triangle mesh of the half cross-section.
-    young : float
-        Young's modulus (Pa).
-    poisson : float
-        Poisson's ratio.
-    density : float
-        Mass density (kg/m^3).
+    young, poisson, density : float
+        The isotropic material, as the fields of the same names of
+        :class:`~wheelrail.wheelset.FlexibleWheelset` (Pa, dimensionless, kg/m^3).
     """
 
     def __init__(self, mesh: Mesh, young: float, poisson: float, density: float) -> None:
