@@ -1,7 +1,9 @@
-"""Figures of the flexible wheelset: the FE mesh (paper Fig. 3), the receptances at the contact
-point for loads at the contact points and at the axle boxes at 400 km/h (Fig. 5), and the wheel
-curves of Fig. 4 (contact receptance at rest and at 400 km/h).  ``wheelrail paper`` draws them
-too, with every other figure of the paper.
+"""Draw the figures of the flexible wheelset: the paper's Figs. 3, 5 and the wheel curves of 4.
+
+They are the FE mesh (Fig. 3), the receptances at the contact point for loads at the contact
+points and at the axle boxes at 400 km/h (Fig. 5), and the wheel curves of Fig. 4 (contact
+receptance at rest and at 400 km/h).  ``wheelrail paper`` draws them too, with every other figure
+of the paper.
 
 Run: ``python examples/wheelset_figures.py [OUT_DIR]`` (default ``./wheelset-figures``); writes
 ``fig3_mesh.png``, ``fig5_receptances_400kmh.png`` and ``fig4_wheel_receptance.png``.

@@ -32,7 +32,7 @@ class TomlForm:
     """Adds ``to_toml()`` / ``from_toml()`` on top of ``to_dict()`` / ``from_dict()``."""
 
     def to_toml(self: _DictForm) -> str:
-        """The object as a TOML document (every field written, nothing left to defaults)."""
+        """Write the object as a TOML document (every field written, nothing left to defaults)."""
         return tomli_w.dumps(self.to_dict())
 
     @classmethod

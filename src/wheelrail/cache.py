@@ -97,7 +97,7 @@ class CacheInfo:
 
 
 def cache_dir() -> Path | None:
-    """The cache folder, or ``None`` when caching is switched off.
+    """Return the cache folder, or ``None`` when caching is switched off.
 
     Returns
     -------
@@ -156,7 +156,7 @@ def cached_arrays(
 
 
 def cache_info() -> CacheInfo:
-    """What the cache folder holds: entries and sizes by kind, and temporary files.
+    """Describe what the cache folder holds: entries and sizes by kind, and temporary files.
 
     Returns
     -------
@@ -211,7 +211,10 @@ def _checksum(arrays: Mapping[str, np.ndarray]) -> str:
 
 
 def _load_verified(path: Path, key_text: str) -> dict[str, np.ndarray] | None:
-    """The entry's arrays if it exists and verifies; else ``None`` (one warning if it exists)."""
+    """Return the entry's arrays if it exists and verifies, else ``None``.
+
+    An entry that exists but does not verify gives one warning.
+    """
     try:
         # open the file here: np.load leaks its own handle when the archive is damaged
         with open(path, "rb") as fh, np.load(fh, allow_pickle=False) as data:

@@ -123,7 +123,7 @@ def _run(scenario_file: Path | None, out: Path, fmt: str, speed_kmh: float | Non
 
 
 def _scenario(scenario_file: Path | None, speed_kmh: float | None):
-    """The scenario to run: the file's, or the paper's indentation case; ``--speed`` applied."""
+    """Build the scenario to run (the file's, or the paper's indentation case) at ``--speed``."""
     from .scenario_file import load_scenario
 
     try:
@@ -139,7 +139,7 @@ def _scenario(scenario_file: Path | None, speed_kmh: float | None):
 
 
 def _paper_indentation():
-    """The paper's Section 4.3 case: the 0.35 mm x 60 mm indentation at mid-span of bay 75."""
+    """Return the paper's Section 4.3 case: a 0.35 mm x 60 mm indentation mid-span in bay 75."""
     import wheelrail as wr
 
     track = wr.Track.paper()
@@ -232,7 +232,7 @@ def sweep(
     ] = None,
     out: Annotated[Path, typer.Option("--out", help="output folder")] = Path("wheelrail-sweep"),
 ) -> None:
-    """A parameter study on Dask: sweep.nc and peak_force.png, one row per combination."""
+    """Run a parameter study on Dask: sweep.nc and peak_force.png, one row per combination."""
     from rich.progress import Progress
 
     from .sweep import RESULTS_NAME, run_sweep

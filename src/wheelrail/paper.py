@@ -127,7 +127,7 @@ GRID_F_MAX_HZ = 4000.0
 
 
 def frequency_grid(f_min_hz: float = GRID_F_MIN_HZ, f_max_hz: float = GRID_F_MAX_HZ) -> np.ndarray:
-    """The paper's wheelset receptance grid (Section 3.1), Hz.
+    """Return the paper's wheelset receptance grid (Section 3.1), Hz.
 
     0.5 Hz steps from ``f_min_hz`` to 2 kHz and 1 Hz steps from 2 kHz to ``f_max_hz``
     (inclusive); the finer steps give better damping estimates of the low modes.

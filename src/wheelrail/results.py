@@ -133,7 +133,7 @@ WRITERS = {"results.nc": _write_netcdf, "results.mat": _write_mat, "results.csv"
 
 
 def spectrum_settings(sc: Scenario) -> dict:
-    """The window and resolution the paper uses for the kind of irregularity in ``sc``.
+    """Return the window and resolution the paper uses for the kind of irregularity in ``sc``.
 
     Exponential window (20 dB over 0.5 s) at 2 Hz when a wheelset meets an impact (an indentation
     or a wheel flat, as the paper's Fig. 16); no window at 1 Hz for smooth wheels and rails (the
@@ -181,7 +181,7 @@ def spectrum_span(sc: Scenario, wheelset: int, resolution_hz: float) -> tuple[in
 
 
 def spectra(sc: Scenario, res: xr.Dataset) -> list[xr.DataArray]:
-    """The force spectrum of every wheelset, with :func:`spectrum_settings` and the span above."""
+    """Compute the force spectrum of every wheelset (:func:`spectrum_settings`, span above)."""
     settings = spectrum_settings(sc)
     return [
         force_spectrum(res, k, sleepers=spectrum_span(sc, k, settings["resolution_hz"]),
@@ -191,7 +191,7 @@ def spectra(sc: Scenario, res: xr.Dataset) -> list[xr.DataArray]:
 
 
 def summary(res: xr.Dataset, spectra: list[xr.DataArray]) -> dict:
-    """The key numbers of a run, per wheelset, as plain data (JSON-able).
+    """Collect the key numbers of a run, per wheelset, as plain data (JSON-able).
 
     Per wheelset: the peak and the minimum contact force (N) and where they occur (m along the
     track), how far the wheel ran without contact (m: samples out of contact times ``speed*dt``)
@@ -231,7 +231,7 @@ def summary(res: xr.Dataset, spectra: list[xr.DataArray]) -> dict:
 
 
 def dominant_lines(spectrum: xr.DataArray, count: int = SUMMARY_LINES) -> list[dict]:
-    """The ``count`` strongest local maxima of an amplitude spectrum (N), strongest first.
+    """Find the ``count`` strongest local maxima of an amplitude spectrum (N), strongest first.
 
     A maximum counts if it stands at least 3 dB above the lower of the two valleys that separate
     it from higher ground, and lies above 5 Hz.

@@ -69,6 +69,7 @@ class Axle:
         )
 
     def __post_init__(self):
+        """Check and normalise the fields; a bad one raises ``ValueError`` naming it."""
         if not isinstance(self.wheelset, Wheelset):
             raise ValueError(
                 f"Axle.wheelset must be a wheelrail.Wheelset, got {type(self.wheelset).__name__}"
@@ -134,6 +135,7 @@ class Scenario(TomlForm):
     rail_memory: float | None = None
 
     def __post_init__(self):
+        """Check and normalise the fields; a bad one raises ``ValueError`` naming it."""
         if not isinstance(self.track, Track):
             raise ValueError(f"Scenario.track must be a wheelrail.Track, got {self.track!r}")
         speed = positive("Scenario.speed", self.speed, "m/s")

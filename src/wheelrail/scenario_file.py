@@ -99,7 +99,7 @@ def load_scenario(path) -> Scenario:
 
 
 def _scenario_from_data(data: dict, folder: Path) -> Scenario:
-    """The scenario a parsed scenario file describes (file paths relative to ``folder``).
+    """Build the scenario a parsed scenario file describes (file paths relative to ``folder``).
 
     Raises ``ValueError`` naming the key for anything :func:`load_scenario` would refuse.
     """
@@ -129,7 +129,7 @@ def _scenario_from_data(data: dict, folder: Path) -> Scenario:
 
 
 def _speed_m_per_s(speed, speed_kmh):
-    """The speed in m/s from whichever of ``speed`` (m/s) and ``speed_kmh`` (km/h) was given."""
+    """Return the speed, m/s, from ``speed`` (m/s) or ``speed_kmh`` (km/h), whichever is given."""
     if (speed is None) == (speed_kmh is None):
         raise ValueError(
             "give the train speed once: speed_kmh (km/h, e.g. speed_kmh = 400) or speed (m/s)"

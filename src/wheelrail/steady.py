@@ -112,13 +112,16 @@ class SteadyHarmonics:
     bays: dict
 
     def lines(self, name: str = "force") -> tuple[np.ndarray, np.ndarray]:
-        """All lines of one quantity (``"force"``, ``"rail"``, ``"wheel"``, ``"roughness"``):
-        frequencies (rad/s, shape (n,)) and amplitudes (shape (M, n))."""
+        """Return all lines of one quantity: frequencies and amplitudes.
+
+        The quantity is ``"force"``, ``"rail"``, ``"wheel"`` or ``"roughness"``; the frequencies
+        are in rad/s, shape (n,), the amplitudes of shape (M, n).
+        """
         omega = np.concatenate([o.omega for o in self.orbits])
         return omega, np.concatenate([getattr(o, name) for o in self.orbits], axis=1)
 
     def evaluate(self, t) -> dict[str, np.ndarray]:
-        """The four quantities at times ``t`` (s): ``name -> (M, len(t))`` real arrays."""
+        """Evaluate the four quantities at times ``t`` (s): ``name -> (M, len(t))`` real arrays."""
         t = np.atleast_1d(np.asarray(t, dtype=float))
         names = ("force", "rail", "wheel", "roughness")
         p_lo = min(o.p_first for o in self.orbits)
@@ -137,7 +140,7 @@ class SteadyHarmonics:
 
 
 def steady_state(sc: Scenario, *, bays: int | None = None) -> xr.Dataset:
-    """The periodic (or quasi-periodic) steady state of a scenario, by Fourier series.
+    """Compute the periodic (or quasi-periodic) steady state of a scenario, by Fourier series.
 
     The independent second solver (paper Ref. [13]; equations in the module docstring): exact for
     irregularities that repeat, with the Hertz spring linearised at the static load whatever
@@ -225,7 +228,10 @@ def solve_harmonics(sc: Scenario, *, bays: int | None = None) -> SteadyHarmonics
 
 
 def _solve(sc: Scenario, period_bays: dict) -> SteadyHarmonics:
-    """The orbits of :func:`solve_harmonics`, rail periods (bays, by ``id`` of the item) known."""
+    """Solve for the orbits of :func:`solve_harmonics` with the rail periods known.
+
+    ``period_bays`` holds the periods in bays, keyed by the ``id`` of each irregularity.
+    """
     L = sc.track.sleeper_spacing
     w_s = 2.0 * math.pi * sc.speed / L
     n_w = len(sc.wheelsets)
@@ -354,9 +360,12 @@ def _solve_orbit(sc, rail, wg, k_h, compression, load, base, p_first, omega, z):
 
 
 def _rail_periods(sc: Scenario, bays: int | None) -> dict:
-    """Period in bays of each rail irregularity (by ``id``), checked (``bays`` given) or searched
+    """Return the period in bays of each rail irregularity (by ``id``).
+
+    It is checked (``bays`` given) or searched
     for: the smallest ``N`` with ``z(x + N L) = z(x)`` over the whole span the wheelsets travel
-    (at least two periods, ending at the front wheelset's final position)."""
+    (at least two periods, ending at the front wheelset's final position).
+    """
     if not isinstance(sc, Scenario):
         raise ValueError(f"sc must be a wheelrail.Scenario, got {type(sc).__name__}")
     if bays is not None and (isinstance(bays, bool) or int(bays) != bays or bays < 1):
@@ -380,8 +389,11 @@ def _rail_periods(sc: Scenario, bays: int | None) -> dict:
 
 
 def _first_period(h, per_bay: int, span: int, candidates, item: Excitation) -> int:
-    """The first candidate ``N`` with ``h[i] == h[i + N*per_bay]`` wherever both are in
-    ``max(span, 2 N per_bay)`` samples (``h`` sampled backwards from the end of the run)."""
+    """Return the first candidate ``N`` with ``h[i] == h[i + N*per_bay]`` within the span.
+
+    The span is ``max(span, 2 N per_bay)`` samples (``h`` sampled backwards from the end of the
+    run), where both samples must lie.
+    """
     tol = _PERIOD_RTOL * np.abs(h).max() + 1e-15
     probe = np.linspace(0, 1, 64, endpoint=False)
     for n in candidates:
@@ -401,8 +413,11 @@ def _first_period(h, per_bay: int, span: int, candidates, item: Excitation) -> i
 
 
 def _irregularity_lines(sc: Scenario, period_bays: dict) -> list:
-    """``(k, Omega, Z)`` for every line of every irregularity (``z_k(t) = sum Z e^{i Omega t}``),
-    up to the Nyquist frequency of ``sc.dt``; wheel irregularities checked to repeat."""
+    """Return ``(k, Omega, Z)`` for every line of every irregularity.
+
+    The lines are those of ``z_k(t) = sum Z e^{i Omega t}`` up to the Nyquist frequency of
+    ``sc.dt``; wheel irregularities are checked to repeat.
+    """
     L = sc.track.sleeper_spacing
     end = sc.positions.max() + sc.distance
     lines: list[tuple[int, float, complex]] = []

@@ -316,7 +316,7 @@ def _plan(path_or_spec) -> _Plan:
 
 
 def _base(value, where: str, folder: Path) -> dict:
-    """A base scenario as plain data with every field written, from a path or an inline table."""
+    """Return a base scenario, from a path or an inline table, as plain data with every field."""
     if isinstance(value, str):
         path = folder / value
         try:
@@ -361,7 +361,7 @@ def _speeds(values, where: str) -> list[float]:
 
 
 def _scalars(values, where: str) -> list:
-    """A non-empty list of distinct numbers, strings or booleans (one kind)."""
+    """Check for a non-empty list of distinct numbers, strings or booleans (one kind)."""
     if not isinstance(values, list) or not values:
         raise ValueError(f"{where} must be a non-empty list of values, got {values!r}")
     kinds = {"bool" if isinstance(v, bool) else "number" if isinstance(v, int | float)
@@ -402,7 +402,7 @@ def _set(data: dict, key: str, value, where: str) -> None:
 
 
 def _greens_key(sc: Scenario) -> str:
-    """What the scenario's rail Green's function depends on: runs with equal keys share it."""
+    """Return what the scenario's rail Green's function depends on: equal keys share it."""
     return json.dumps([sc.track.to_dict(), sc.speed, sc.offsets, sc.f_max_hz, sc.df_hz,
                        sc.harmonics], sort_keys=True)
 
@@ -452,8 +452,10 @@ def _output_folder(out) -> Path:
 
 
 def _write(ds: xr.Dataset, folder: Path) -> None:
-    """Write the results and the plot, each through a temporary file renamed into place, so an
-    interrupted write never leaves a file that looks complete."""
+    """Write the results and the plot, each through a temporary file renamed into place.
+
+    An interrupted write thus never leaves a file that looks complete.
+    """
     plt = pyplot()
     writes = [
         (RESULTS_NAME, lambda tmp: ds.to_netcdf(tmp, engine="h5netcdf")),

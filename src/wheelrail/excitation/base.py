@@ -20,12 +20,13 @@ class Excitation(abc.ABC):
     _kinds: dict[str, type[Excitation]] = {}
 
     def __init_subclass__(cls, **kwargs):
+        """Register the subclass under its class name, the ``type`` of its TOML table."""
         super().__init_subclass__(**kwargs)
         Excitation._kinds[cls.__name__] = cls
 
     @abc.abstractmethod
     def height(self, x, radius: float | None = None) -> np.ndarray:
-        """The irregularity ``z`` (m) at ``x`` (m), same shape as ``x``."""
+        """Return the irregularity ``z`` (m) at ``x`` (m), same shape as ``x``."""
 
     def to_dict(self) -> dict:
         """Plain data (TOML-able): the class name under ``"type"`` and every field."""
@@ -54,6 +55,7 @@ class Smooth(Excitation):
     on: str = "rail"
 
     def __post_init__(self):
+        """Check the fields; a bad one raises ``ValueError`` naming it."""
         check_side("Smooth", self.on)
 
     def height(self, x, radius: float | None = None) -> np.ndarray:
@@ -85,6 +87,7 @@ class Indentation(Excitation):
     on: str = "rail"
 
     def __post_init__(self):
+        """Check and normalise the fields; a bad one raises ``ValueError`` naming it."""
         object.__setattr__(self, "depth", positive("Indentation.depth", self.depth, "m"))
         object.__setattr__(self, "length", positive("Indentation.length", self.length, "m"))
         object.__setattr__(self, "start", finite("Indentation.start", self.start, "m"))
@@ -101,7 +104,7 @@ class Indentation(Excitation):
 def irregularity(
     roughness: Iterable[Excitation], position, *, start: float, radius: float
 ) -> np.ndarray:
-    """The combined irregularity ``z_k`` (m) seen by one wheel at its contact positions.
+    """Return the combined irregularity ``z_k`` (m) seen by one wheel at its contact positions.
 
     Parameters
     ----------
@@ -130,7 +133,7 @@ def check_side(owner: str, on: str) -> str:
 
 
 def wheel_radius(owner: str, radius: float | None) -> float:
-    """The rolling radius a wheel irregularity needs, m; ``None`` or a bad value raises."""
+    """Return the rolling radius a wheel irregularity needs, m; ``None`` or a bad value raises."""
     if radius is None:
         raise ValueError(
             f"{owner} is a wheel irregularity: height(x, radius) needs the wheel's rolling radius"

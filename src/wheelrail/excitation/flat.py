@@ -58,6 +58,7 @@ class WheelFlat(Excitation):
     on: str = "wheel"
 
     def __post_init__(self):
+        """Check and normalise the fields; a bad one raises ``ValueError`` naming it."""
         object.__setattr__(self, "length", positive("WheelFlat.length", self.length, "m"))
         if self.depth is not None:
             object.__setattr__(self, "depth", positive("WheelFlat.depth", self.depth, "m"))
@@ -82,7 +83,7 @@ class WheelFlat(Excitation):
         return rolling_radius - np.sqrt(rolling_radius**2 - 0.25 * self.length**2)
 
     def height(self, x, radius: float | None = None) -> np.ndarray:
-        """The flat's profile at rolled distance ``x`` (m) of a wheel of ``radius`` (m), m."""
+        """Return the flat's profile, m, at rolled distance ``x`` (m) on a wheel of ``radius``."""
         rolling_radius = self._radius(radius)
         circumference = 2.0 * np.pi * rolling_radius
         x = finite_array("x", x, "m")

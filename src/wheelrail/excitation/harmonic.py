@@ -50,6 +50,7 @@ class HarmonicRoughness(Excitation):
     ramp: float | None = None
 
     def __post_init__(self):
+        """Check and normalise the fields; a bad one raises ``ValueError`` naming it."""
         set_ = object.__setattr__
         set_(self, "amplitude", positive("HarmonicRoughness.amplitude", self.amplitude, "m"))
         set_(self, "wavelength", positive("HarmonicRoughness.wavelength", self.wavelength, "m"))
@@ -92,6 +93,7 @@ class Polygonisation(Excitation):
     on: str = "wheel"
 
     def __post_init__(self):
+        """Check and normalise the fields; a bad one raises ``ValueError`` naming it."""
         if isinstance(self.order, bool) or not float(self.order).is_integer() or self.order < 1:
             raise ValueError(
                 f"Polygonisation.order must be a whole number of lobes >= 1, got {self.order!r}"
@@ -105,7 +107,7 @@ class Polygonisation(Excitation):
             raise ValueError(f"Polygonisation.on must be 'wheel', got {self.on!r}")
 
     def height(self, x, radius: float | None = None) -> np.ndarray:
-        """The polygonal profile at rolled distance ``x`` (m) of a wheel of ``radius`` (m), m."""
+        """Return the profile, m, at distance ``x`` (m) rolled by a wheel of ``radius``."""
         rolling_radius = wheel_radius("Polygonisation", radius)
         x = finite_array("x", x, "m")
         return self.amplitude * np.cos(self.order * x / rolling_radius + self.phase)

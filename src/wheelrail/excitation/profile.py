@@ -55,6 +55,7 @@ class ProfileRoughness(Excitation):
     contact_length: float = 0.0
 
     def __post_init__(self):
+        """Check the fields; a bad one raises ``ValueError`` naming it."""
         check_side("ProfileRoughness", self.on)
         position = finite_array("ProfileRoughness.position_m", self.position_m, "m")
         height = finite_array("ProfileRoughness.height_m", self.height_m, "m")
@@ -128,7 +129,7 @@ class ProfileRoughness(Excitation):
         return cls(tuple(positions), tuple(heights), on=on, contact_length=contact_length)
 
     def height(self, x, radius: float | None = None) -> np.ndarray:
-        """The (filtered) profile at ``x`` (m), m; see the class docstring for the ranges."""
+        """Return the (filtered) profile at ``x`` (m), m; see the class docstring for the ranges."""
         x = finite_array("x", x, "m")
         if self.on == "rail":
             grid, values = self._rail_samples

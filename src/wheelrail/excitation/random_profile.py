@@ -74,6 +74,7 @@ class RandomRoughness(Excitation):
     lines_per_band: int = 32
 
     def __post_init__(self):
+        """Check the fields; a bad one raises ``ValueError`` naming it."""
         check_side("RandomRoughness", self.on)
         levels = finite_array("RandomRoughness.levels_db", self.levels_db, "dB re 1 um")
         wavelengths = finite_array("RandomRoughness.wavelengths_m", self.wavelengths_m, "m")
@@ -102,7 +103,7 @@ class RandomRoughness(Excitation):
     def from_spectrum(
         cls, levels_db, wavelengths_m, on: str = "rail", seed: int = 0, **options
     ) -> RandomRoughness:
-        """A random profile with the band levels ``levels_db`` (dB re 1 um) at ``wavelengths_m``.
+        """Build a random profile of band levels ``levels_db`` (dB re 1 um) at ``wavelengths_m``.
 
         ``options`` are ``period`` and ``lines_per_band`` (see the class).
         """
@@ -110,7 +111,7 @@ class RandomRoughness(Excitation):
 
     @classmethod
     def iso3095(cls, on: str = "rail", seed: int = 0, **options) -> RandomRoughness:
-        """A random profile at the ISO 3095:2013 limit spectrum (its Figure 2).
+        """Build a random profile at the ISO 3095:2013 limit spectrum (its Figure 2).
 
         ===============  ======  ===============  ======
         wavelength (cm)  dB      wavelength (cm)  dB
@@ -135,7 +136,7 @@ class RandomRoughness(Excitation):
         return cls(ISO3095_LEVELS_DB, ISO3095_WAVELENGTHS_M, on=on, seed=seed, **options)
 
     def height(self, x, radius: float | None = None) -> np.ndarray:
-        """The profile at ``x`` (m), m (rolled distance on a wheel of ``radius``, m)."""
+        """Return the profile at ``x`` (m), m (rolled distance on a wheel of ``radius``, m)."""
         x = finite_array("x", x, "m")
         if self.on == "rail":
             period = self.period
@@ -148,7 +149,7 @@ class RandomRoughness(Excitation):
 
 
 def band_numbers(wavelengths_m) -> np.ndarray:
-    """The base-ten band number ``n`` (centre ``10^(n/10)`` m) of each nominal band wavelength.
+    """Return the base-ten band number ``n`` (centre ``10^(n/10)`` m) of each band wavelength.
 
     Raises ``ValueError`` for a wavelength that is no one-third-octave band centre, or a band
     given twice.
@@ -170,7 +171,7 @@ def band_numbers(wavelengths_m) -> np.ndarray:
 
 @lru_cache(maxsize=8)
 def _periodic_profile(levels_db, wavelengths_m, seed, period, lines_per_band):
-    """The profile over one period, a periodic piecewise-cubic function of ``x`` (m)."""
+    """Return the profile over one period, a periodic piecewise-cubic function of ``x`` (m)."""
     # imported on first use: scipy.interpolate pulls in scipy.optimize, too slow for every import
     from scipy.fft import irfft, next_fast_len
     from scipy.interpolate import CubicHermiteSpline

@@ -62,8 +62,10 @@ class OnlineSchedule:
         self._spectra: dict[int, np.ndarray] = {}
 
     def run(self, solve) -> None:
-        """Call ``solve(lo, hi)`` on consecutive blocks, adding the FFT contributions to
-        ``history`` in between; ``solve`` fills ``force`` as it goes."""
+        """Call ``solve(lo, hi)`` on consecutive blocks, with the FFT contributions in between.
+
+        The contributions are added to ``history``; ``solve`` fills ``force`` as it goes.
+        """
         if self.leaf >= self.n_samples:
             solve(0, self.n_samples)
             return
@@ -131,9 +133,12 @@ def _contact_force(b, d, p0, c_hertz, linear, inv_k_lin, guess):
 
 @numba.njit(cache=True)
 def wheel_predict(modal, rigid, E, coef_a, amp, inv_mass, dt, f_prev):
-    """Advance one wheel's recursion by a step with ``f_n = 0``; return the displacement part
-    known before ``f_n`` (m).  ``modal`` (n_modes,) and ``rigid`` (2,) are updated in place;
-    :func:`wheel_commit` then adds ``f_n``'s share."""
+    """Advance one wheel's recursion by a step with ``f_n = 0``; return the part known, m.
+
+    The part known is the displacement before ``f_n``.  ``modal`` (n_modes,) and ``rigid`` (2,)
+    are updated in place;
+    :func:`wheel_commit` then adds ``f_n``'s share.
+    """
     known = 0.0
     for s in range(modal.shape[0]):
         modal[s] = E[s] * modal[s] + coef_a[s] * f_prev
@@ -156,8 +161,10 @@ def wheel_commit(modal, rigid, coef_b, dt, f_prev, f):
 
 @numba.njit(cache=True)
 def wheel_convolution(force, E, coef_a, coef_b, amp, inv_mass, inst, dt):
-    """``int_0^{t_n} G^W(t_n - tau) f(tau) dtau`` (m) for a given force history ``f_n`` (N,
-    ``f_0 = 0``, piecewise linear), by the recursion the solver uses."""
+    """Compute ``int_0^{t_n} G^W(t_n - tau) f(tau) dtau`` (m) by the solver's recursion.
+
+    ``f_n`` is the force history (N, ``f_0 = 0``, piecewise linear).
+    """
     out = np.zeros(force.shape[0])
     modal = np.zeros(E.shape[0], dtype=np.complex128)
     rigid = np.zeros(2)

@@ -79,16 +79,21 @@ def rail_weights(gf: RailGreensFunction, offset: float, dt: float, n_lags: int) 
 
 
 def _nodes(pieces: int):
-    """Gauss nodes of one interval split into ``pieces`` equal parts, as fractions ``u`` in
-    (0, 1), and their weights (summing to 1)."""
+    """Return the Gauss nodes of one interval split into ``pieces`` equal parts, and weights.
+
+    The nodes are fractions ``u`` in (0, 1) of the interval; the weights sum to 1.
+    """
     x, w = np.polynomial.legendre.leggauss(_GAUSS_POINTS)
     u = ((np.arange(pieces)[:, None] + 0.5 * (x[None, :] + 1.0)) / pieces).ravel()
     return u, np.tile(0.5 * w / pieces, pieces)
 
 
 def _interval_moments(gf: RailGreensFunction, offset: float, dt: float, intervals):
-    """The falling and rising hat integrals over the given intervals, shape
-    ``(n_harmonics, len(intervals))`` each, by evaluating the interpolant at the Gauss nodes."""
+    """Return the falling and rising hat integrals over the given intervals.
+
+    Each has the shape ``(n_harmonics, len(intervals))``; they evaluate the interpolant at the
+    Gauss nodes.
+    """
     u, wu = _nodes(max(1, int(np.ceil(dt / gf.tau_step - 1e-9))))
     per = u.size
     intervals = np.asarray(intervals)
@@ -137,8 +142,10 @@ class WheelRecursion:
     dt: float  # s
 
     def convolve(self, force) -> np.ndarray:
-        """``int_0^{t_n} G^W(t_n - tau) f(tau) dtau`` (m) for a force history ``f_n`` (N) on
-        ``t_n = n*dt`` with ``f_0 = 0``, by the same recursion as the solver."""
+        """Compute ``int_0^{t_n} G^W(t_n - tau) f(tau) dtau`` (m) by the solver's recursion.
+
+        ``f_n`` is the force history (N) on ``t_n = n*dt``, with ``f_0 = 0``.
+        """
         f = finite_array("force", force, "N")
         if f.ndim != 1 or f.size < 1 or f[0] != 0.0:
             raise ValueError("force must be a 1-D history starting at f_0 = 0 (N)")

@@ -144,14 +144,17 @@ def simulate(sc: Scenario, *, leaf_steps: int = 64, transfer_tolerance: float = 
 
 
 def _offset(x: float) -> float:
-    """An offset ``a_k - a_j`` rounded as :attr:`Scenario.offsets` rounds it."""
+    """Round an offset ``a_k - a_j`` as :attr:`Scenario.offsets` rounds it."""
     return round(float(x), 9)
 
 
 def _moving_point_terms(sc: Scenario, gf, p0, pos, weight0):
-    """What depends on where each load is: per wheelset and step the static rail deflection
+    """Return what depends on where each load is, per wheelset and step.
+
+    These are the static rail deflection
     ``sum_j Q(a_k - a_j, a_j + c t_n, 0) P_j0`` (m), its rate at ``t = 0`` (m/s, exact from the
-    harmonics), and the instantaneous rail weight ``Re sum_h phase_h(a_k + c t_n) K_h0`` (m/N)."""
+    harmonics), and the instantaneous rail weight ``Re sum_h phase_h(a_k + c t_n) K_h0`` (m/N).
+    """
     a = sc.positions
     static = np.zeros(pos.shape)
     rate = np.zeros(len(a))

@@ -48,8 +48,10 @@ def pyplot() -> ModuleType:
 
 def local_peaks(freq: np.ndarray, mag: np.ndarray, lo: float, hi: float,
                 count: int = 2) -> list[float]:
-    """The ``count`` highest local maxima of ``mag`` with ``lo < freq < hi``, by frequency (Hz,
-    to 0.1 Hz)."""
+    """Return the ``count`` highest local maxima of ``mag`` with ``lo < freq < hi``.
+
+    They are given by frequency (Hz, to 0.1 Hz).
+    """
     band = (freq > lo) & (freq < hi)
     f, m = freq[band], mag[band]
     idx = np.flatnonzero((m[1:-1] > m[:-2]) & (m[1:-1] >= m[2:])) + 1
@@ -59,8 +61,10 @@ def local_peaks(freq: np.ndarray, mag: np.ndarray, lo: float, hi: float,
 
 def sharp_features(freq: np.ndarray, mag: np.ndarray, lo: float, hi: float, count: int = 2,
                    separation: float = 40.0) -> list[float]:
-    """Frequencies of the ``count`` sharpest features (peaks or dips) of ``mag`` in ``(lo, hi)``:
-    the largest curvatures of ``log(mag)``, at least ``separation`` Hz apart."""
+    """Return the frequencies of the ``count`` sharpest peaks or dips of ``mag`` in ``(lo, hi)``.
+
+    They are the largest curvatures of ``log(mag)``, at least ``separation`` Hz apart.
+    """
     curv = np.zeros_like(mag)
     curv[1:-1] = np.abs(np.diff(np.log(mag), 2))
     band = np.flatnonzero((freq > lo) & (freq < hi))
@@ -74,8 +78,11 @@ def sharp_features(freq: np.ndarray, mag: np.ndarray, lo: float, hi: float, coun
 
 
 def figure_4(gf: RailGreensFunction, path: Path, wheelset: Wheelset | None = None) -> dict:
-    """Fig. 4: rail receptance at mid-span, stationary and moving (the moving one is the
-    receptance the Green's function ``gf`` was built from), and the wheel's if given."""
+    """Draw Fig. 4: the rail receptance at mid-span, stationary and moving, and the wheel's.
+
+    The moving one is the receptance the Green's function ``gf`` was built from; the wheel's is
+    drawn if given.
+    """
     from ..wheelset import wheelset_receptance
 
     plt = pyplot()
@@ -155,8 +162,10 @@ def figure_greens(gf: RailGreensFunction, offset: float, path: Path, title: str)
 def track_figures(out: Path, speed: float = 400 / 3.6, *, df_hz: float = 0.5,
                   wheelset: Wheelset | None = None,
                   track: Track | None = None) -> dict:
-    """Figs. 4, 6 and 7 into ``out`` for ``track`` (default: the paper's) at ``speed`` (m/s),
-    with the rail Green's function at frequency step ``df_hz`` (Hz); returns their key numbers.
+    """Draw Figs. 4, 6 and 7 into ``out``; return their key numbers.
+
+    They are for ``track`` (default: the paper's) at ``speed`` (m/s), with the rail Green's
+    function at frequency step ``df_hz`` (Hz).
     """
     track = track or Track.paper()
     gf = rail_greens_function(track, speed=speed, offsets=FIGURE_OFFSETS, df_hz=df_hz)
@@ -165,8 +174,11 @@ def track_figures(out: Path, speed: float = 400 / 3.6, *, df_hz: float = 0.5,
 
 def figures_from_greens(gf: RailGreensFunction, out: Path,
                         wheelset: Wheelset | None = None) -> dict:
-    """Figs. 4, 6 and 7 into ``out`` from a computed rail Green's function ``gf`` (holding
-    :data:`FIGURE_OFFSETS`) and optionally a wheelset; returns their key numbers."""
+    """Draw Figs. 4, 6 and 7 into ``out`` from a computed rail Green's function ``gf``.
+
+    ``gf`` holds :data:`FIGURE_OFFSETS`; a wheelset is optional.  Returns the figures' key
+    numbers.
+    """
     out.mkdir(parents=True, exist_ok=True)
     p = 0.5 * gf.track.sleeper_spacing
     return {

@@ -149,7 +149,7 @@ def plot_spectrum(spectra: list[xr.DataArray], res: xr.Dataset, path,
 
 
 def _spaced(lines: list[dict], count: int, gap_hz: float) -> list[dict]:
-    """The first ``count`` of ``lines`` at least ``gap_hz`` from every one kept before them."""
+    """Keep the first ``count`` of ``lines`` at least ``gap_hz`` from every one kept before them."""
     kept: list[dict] = []
     for line in lines:
         if all(abs(line["freq_hz"] - other["freq_hz"]) >= gap_hz for other in kept):

@@ -1,5 +1,7 @@
-"""The paper's report: its cases as scenarios (:mod:`.cases`), its figures and a comparison
-table of every number it states, written by :func:`build_paper_report`."""
+"""The paper's report: its cases, its figures and a comparison with every number it states.
+
+The cases are scenarios (:mod:`.cases`); :func:`build_paper_report` writes the report.
+"""
 
 from .build import build_paper_report
 

@@ -1,5 +1,7 @@
-"""``build_paper_report``: every case of the paper run, every figure drawn, and the comparison
-table of every number the paper states, written as ``index.html``."""
+"""``build_paper_report``: every case of the paper run and every figure drawn.
+
+The comparison table of every number the paper states goes with them into ``index.html``.
+"""
 
 from __future__ import annotations
 

@@ -57,8 +57,11 @@ def polygon(*, wheelset: Wheelset | None = None, rotating: bool = True, contact:
 def corrugation(wavelength: float, *, wheelset: Wheelset | None = None, rotating: bool = True,
                 contact: str = "hertz", bays: int = paper.BAYS, dt: float = paper.TIME_STEP,
                 start_bays: int = CORRUGATION_START_BAYS) -> Scenario:
-    """Case 3 (Figs. 13-15): rail corrugation of 0.01 mm at ``wavelength`` (m), switched on at
-    ``start_bays`` bays (after the parametric steady state) with a three-wavelength ramp."""
+    """Build case 3 (Figs. 13-15): rail corrugation of 0.01 mm at ``wavelength`` (m).
+
+    It is switched on at ``start_bays`` bays (after the parametric steady state) with a
+    three-wavelength ramp.
+    """
     ws = wheelset or Wheelset.paper()
     start = start_bays * Track.paper().sleeper_spacing
     rough = (HarmonicRoughness(amplitude=paper.CORRUGATION_AMPLITUDE, wavelength=wavelength,
@@ -94,7 +97,8 @@ def two_wheelsets(*, wheelset: Wheelset | None = None, rotating: bool = True,
     """Case 5 (Figs. 18, 19): a bogie, wheelsets at 0 and -2.5 m, over the indentation.
 
     The run covers ``bays`` bays plus the wheelbase, so the rear wheelset also ends at the
-    ``bays``-th sleeper of its own travel and passes the indentation like the front one."""
+    ``bays``-th sleeper of its own travel and passes the indentation like the front one.
+    """
     ws = wheelset or Wheelset.paper()
     axles = [Axle(ws, 0.0, paper.HALF_AXLE_LOAD, _indentation()),
              Axle(ws, -paper.BOGIE_WHEELBASE, paper.HALF_AXLE_LOAD, _indentation())]
@@ -108,8 +112,10 @@ def _fields(sc: Scenario) -> dict:
 
 @dataclass(frozen=True)
 class ResonantWavelengths:
-    """Corrugation wavelengths that put the excitation on our wheelset's m = 2 resonance (the
-    m = 2 mode nearest the paper's 2154 Hz at rest; lower m = 2 modes barely move the contact).
+    """Corrugation wavelengths that put the excitation on our wheelset's m = 2 resonance.
+
+    The resonance is the m = 2 mode nearest the paper's 2154 Hz at rest; lower m = 2 modes barely
+    move the contact.
 
     Attributes
     ----------
@@ -128,8 +134,10 @@ class ResonantWavelengths:
 
 def resonant_wavelengths(wheelset: Wheelset | None = None,
                          speed: float = paper.SPEED) -> ResonantWavelengths:
-    """The wavelengths of :class:`ResonantWavelengths` for ``wheelset`` (default the paper's FE
-    wheelset; it must be flexible) at ``speed`` (m/s)."""
+    """Return the wavelengths of :class:`ResonantWavelengths` for ``wheelset`` at ``speed`` (m/s).
+
+    The wheelset must be flexible; the default is the paper's FE wheelset.
+    """
     ws = wheelset or Wheelset.paper()
     if not hasattr(ws, "resonance_pairs"):
         raise ValueError("resonant_wavelengths needs a flexible wheelset (Wheelset.paper()), got "

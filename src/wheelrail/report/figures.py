@@ -74,7 +74,8 @@ def force_and_spectrum(path: Path, title: str, runs: list[tuple[xr.Dataset, dict
                        wheelset: int = 0, f_max_hz: float = 2000.0) -> None:
     """Figs. 10, 11, 14, 15, 16: (a) force against position over ``sleepers``, (b) spectra.
 
-    ``runs`` pairs each result with its line style; ``spectra`` are in the same order."""
+    ``runs`` pairs each result with its line style; ``spectra`` are in the same order.
+    """
     plt = pyplot()
     fig, (a, b) = plt.subplots(2, 1, figsize=(8, 7.5))
     _force_panel(a, runs, wheelset, sleepers)
@@ -90,8 +91,11 @@ def force_and_spectrum(path: Path, title: str, runs: list[tuple[xr.Dataset, dict
 
 def force_panels(path: Path, title: str, panels: list[tuple[str, xr.Dataset, int, dict]],
                  sleepers: tuple[int, int]) -> None:
-    """Figs. 13, 18: one force-against-position panel per ``(subtitle, result, wheelset,
-    style)``, over ``sleepers`` (of each wheelset's own travel)."""
+    """Draw Figs. 13, 18: one force-against-position panel per entry of ``panels``.
+
+    An entry is ``(subtitle, result, wheelset, style)``; the panels span ``sleepers`` (of each
+    wheelset's own travel).
+    """
     plt = pyplot()
     fig, axes = plt.subplots(len(panels), 1, figsize=(8, 3.4 * len(panels)))
     for ax, (subtitle, res, wheelset, style) in zip(np.atleast_1d(axes), panels, strict=True):
@@ -123,8 +127,11 @@ def spectrum_panels(path: Path, title: str, panels: list[tuple[str, xr.DataArray
 def characteristic_figure(path: Path, title: str, freq_hz: np.ndarray, sv: np.ndarray,
                           dips_hz: list[float], rail: np.ndarray, wheel: np.ndarray,
                           paper_dips_hz: list[float]) -> None:
-    """Figs. 17, 20: the smallest singular value of Eq. (12), the rail's stationary receptance
-    and the rotating wheel's, with our dips marked and the paper's as grey ticks."""
+    """Draw Figs. 17, 20: the smallest singular value of Eq. (12) and the receptances.
+
+    The receptances are the rail's stationary one and the rotating wheel's; our dips are marked
+    and the paper's shown as grey ticks.
+    """
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 5))
     ax.loglog(freq_hz, sv, "k-", lw=1.0, label="smallest singular value of Eq. (12)")

@@ -1,6 +1,8 @@
-"""Measurements on simulation results that the paper's findings are stated in: spectra over the
-paper's spans, spectral lines, where in the bay the force peaks, fluctuation ratios, contact
-loss and the secondary impacts of a bogie."""
+"""Measurements on simulation results that the paper's findings are stated in.
+
+They are spectra over the paper's spans, spectral lines, where in the bay the force peaks,
+fluctuation ratios, contact loss and the secondary impacts of a bogie.
+"""
 
 from __future__ import annotations
 
@@ -15,7 +17,7 @@ SPANS = {"parametric": (130, 150), "polygon": (75, 150), "corrugation": (120, 15
 
 
 def case_spectrum(res: xr.Dataset, kind: str, wheelset: int = 0) -> xr.DataArray:
-    """The force spectrum (N) the paper draws for a case ``kind`` (a key of :data:`SPANS`).
+    """Compute the force spectrum (N) the paper draws for a case ``kind`` (a key of :data:`SPANS`).
 
     * ``"parametric"``: no window, no zero padding over whole bays (the bins fall on the lines
       ``k c/L``; the paper's Fig. 10b, ~9 Hz);
@@ -50,10 +52,13 @@ def peak_near(spec: xr.DataArray, f_hz: float, half_width: float = 8.0) -> tuple
 
 def line_contrast_db(spec: xr.DataArray, f_hz: float, half_width: float = 2.0,
                      side_hz: float = 8.0) -> float:
-    """How sharply the spectrum stands out at a line ``f_hz``, dB: the largest deviation, within
-    ``half_width`` Hz of it, of the level from the mean level at ``f_hz +- side_hz``.  Positive
+    """Measure how sharply the spectrum stands out at a line ``f_hz``, dB.
+
+    The contrast is the largest deviation, within ``half_width`` Hz of the line, of the level
+    from the mean level at ``f_hz +- side_hz``.  Positive
     for a peak; negative where the line is in antiphase with a broadband response and shows as a
-    notch (as the sleeper lines often do in an impact's spectrum)."""
+    notch (as the sleeper lines often do in an impact's spectrum).
+    """
     level = spec.copy(data=20.0 * np.log10(np.maximum(spec.values, 1e-12)))
     near = level.where(abs(level.freq_hz - f_hz) <= half_width, drop=True).values
     if near.size == 0:
@@ -76,8 +81,11 @@ def bay_phase(res: xr.Dataset, wheelset: int = 0) -> np.ndarray:
 
 def extremes_in_bay(res: xr.Dataset, sleepers: tuple[int, int],
                     wheelset: int = 0) -> tuple[float, float]:
-    """Where in the bay the force is largest and smallest over ``sleepers``: the signed offset
-    of the maximum from the nearest sleeper and the bay phase of the minimum, in bays."""
+    """Find where in the bay the force is largest and smallest over ``sleepers``.
+
+    Returns the signed offset of the maximum from the nearest sleeper and the bay phase of the
+    minimum, in bays.
+    """
     bays = (res.position.isel(wheelset=wheelset) / res.attrs["sleeper_spacing"]).values
     keep = (bays >= sleepers[0]) & (bays < sleepers[1])
     phase = np.mod(bays[keep], 1.0)
@@ -87,7 +95,7 @@ def extremes_in_bay(res: xr.Dataset, sleepers: tuple[int, int],
 
 
 def fluctuation(res: xr.Dataset, sleepers: tuple[int, int], wheelset: int = 0) -> float:
-    """Standard deviation of the contact force over ``sleepers``, N."""
+    """Return the standard deviation of the contact force over ``sleepers``, N."""
     bays = (res.position.isel(wheelset=wheelset) / res.attrs["sleeper_spacing"]).values
     force = res.contact_force.isel(wheelset=wheelset).values
     return float(np.std(force[(bays >= sleepers[0]) & (bays < sleepers[1])]))
@@ -105,11 +113,12 @@ def loss_length(res: xr.Dataset, wheelset: int = 0) -> float:
 
 
 def secondary_impacts(res: xr.Dataset) -> tuple[float, float]:
-    """The secondary impacts of a two-wheelset run: (front, rear), N.
+    """Measure the secondary impacts of a two-wheelset run: (front, rear), N.
 
     Each is the largest rise of one wheelset's force, above its force one bay earlier (which
     removes the parametric variation), from 1 ms before to 5 ms after the other wheelset first
-    loses contact."""
+    loses contact.
+    """
     if res.sizes["wheelset"] != 2:
         raise ValueError(f"secondary_impacts needs two wheelsets, got {res.sizes['wheelset']}")
     t = res.time.values

@@ -43,8 +43,10 @@ def _cell(value) -> str:
 
 def write_index(out: Path, figures: list[tuple[str, str]], rows: list[Row], *,
                 elapsed_s: float, quick: bool, notes: list[str]) -> Path:
-    """Write ``out/index.html`` with the ``(file, caption)`` figures and the comparison
-    ``rows``; returns its path."""
+    """Write ``out/index.html`` with the figures and the comparison ``rows``; return its path.
+
+    The figures are ``(file, caption)`` pairs.
+    """
     body = ["<h1>wheelrail: the cases and figures of Zhang, Cheng, Sheng &amp; Thompson</h1>",
             "<p><i>Dynamic wheel-rail interaction at high speed based on time-domain moving "
             "Green's functions</i>, computed with wheelrail"

@@ -41,11 +41,14 @@ class Row:
 
 
 def rows_from_pairs(table2, pairs: dict) -> list[Row]:
-    """Table 2 rows: each of the paper's modes beside our mode of the same order nearest in
-    frequency at rest, with its split resonances and damping ratios.
+    """Build the Table 2 rows: each of the paper's modes beside its nearest one of ours.
+
+    Ours is the mode of the same order nearest in frequency at rest, with its split resonances
+    and damping ratios.
 
     ``table2`` is :data:`wheelrail.paper.TABLE_2`; ``pairs`` maps km/h (200, 400) to
-    ``FlexibleWheelset.resonance_pairs`` (lists of ``ResonancePair``) at that speed."""
+    ``FlexibleWheelset.resonance_pairs`` (lists of ``ResonancePair``) at that speed.
+    """
     rows = []
     for entry in table2:
         ours = {kmh: min((p for p in found if p.m == entry.m),

@@ -1,6 +1,8 @@
-"""The wheelset figures of the paper: the FE mesh (Fig. 3), the contact-point receptances for
-loads at the contacts and at the axle boxes (Fig. 5), the EMA reconstruction (Fig. 8) and the
-wheel's Green's functions (Fig. 9), with the wheel curves of Fig. 4 on their own.
+"""The wheelset figures of the paper: Figs. 3, 5, 8, 9 and the wheel curves of Fig. 4.
+
+They are the FE mesh (Fig. 3), the contact-point receptances for loads at the contacts and at
+the axle boxes (Fig. 5), the EMA reconstruction (Fig. 8) and the wheel's Green's functions
+(Fig. 9), with the wheel curves of Fig. 4 on their own.
 
 Each function draws one PNG; the ones that compute something return the numbers they show.
 """
@@ -54,8 +56,11 @@ def mesh_figure(ws: FlexibleWheelset, path: Path) -> None:
 
 
 def receptance_figure(ws: Wheelset, path: Path, speed: float = SPEED) -> None:
-    """Fig. 5: amplitude and phase of ``Q^W`` (unit forces at the contacts) and ``Q^O`` (unit
-    forces on the axle boxes) at the contact point, rotating at ``speed`` (m/s)."""
+    """Draw Fig. 5: amplitude and phase of ``Q^W`` and ``Q^O`` at ``speed`` (m/s).
+
+    ``Q^W`` is for unit forces at the contacts, ``Q^O`` for unit forces on the axle boxes, both
+    at the contact point.
+    """
     plt = pyplot()
     grid = frequency_grid()
     qw = wheelset_receptance(ws, grid, speed=speed, load="contact")
@@ -81,7 +86,7 @@ def receptance_figure(ws: Wheelset, path: Path, speed: float = SPEED) -> None:
 
 
 def wheel_curves_figure(ws: Wheelset, path: Path, speed: float = SPEED) -> None:
-    """The wheel curves of Fig. 4: ``|Q^W|`` not rotating and rotating at ``speed`` (m/s)."""
+    """Compute the wheel curves of Fig. 4: ``|Q^W|`` at rest and rotating at ``speed`` (m/s)."""
     plt = pyplot()
     grid = frequency_grid()
     f = grid[grid >= 20.0]
@@ -102,16 +107,19 @@ def wheel_curves_figure(ws: Wheelset, path: Path, speed: float = SPEED) -> None:
 
 
 def ema_fits(ws: Wheelset) -> dict:
-    """The EMA identification of ``Q^W`` at rest and at the paper's speeds, keyed by km/h."""
+    """Run the EMA identification of ``Q^W`` at rest and at the paper's speeds, keyed by km/h."""
     speeds = (0, *(int(v) for v in SPEEDS_KMH))
     return {kmh: ema_fit(ws, speed=kmh_to_ms(kmh)) for kmh in speeds}
 
 
 def figure_8(fit, path: Path) -> dict:
-    """Fig. 8: real and imaginary part (shown positive) of the elastic contact receptance from
-    the FE model and reconstructed with Eq. (2) from the EMA modes of ``fit``; also Eq. (2) plus
+    """Draw Fig. 8: the elastic contact receptance of the FE model and of the EMA modes.
+
+    Real and imaginary part (shown positive) of the FE model's and of the one reconstructed with
+    Eq. (2) from the EMA modes of ``fit``; also Eq. (2) plus
     the quasi-static residual of the modes above the band, which explains the offset of the real
-    part between resonances.  Returns the reconstruction errors without and with the residual."""
+    part between resonances.  Returns the reconstruction errors without and with the residual.
+    """
     plt = pyplot()
     rec = fit.modes.receptance(fit.freq_hz)
     err = reconstruction_error(fit.modes, fit.freq_hz, fit.q2)
@@ -140,8 +148,10 @@ def figure_8(fit, path: Path) -> dict:
 
 
 def figure_9(tables: dict, path: Path) -> None:
-    """Fig. 9: the elastic Green's function ``G_2^W(t)`` (Eq. 3) of the mode tables keyed by
-    km/h, over (a) 0-2 s, (b) 0-10 ms and (c) 1.8-2 s."""
+    """Draw Fig. 9: the elastic Green's function ``G_2^W(t)`` (Eq. 3) of each mode table.
+
+    The tables are keyed by km/h; the panels span (a) 0-2 s, (b) 0-10 ms and (c) 1.8-2 s.
+    """
     plt = pyplot()
     fig, axes = plt.subplots(3, 1, figsize=(8, 9))
     spans = [((0.0, 2.0), 2e-4, "(a) 0-2 s"), ((0.0, 0.01), 1e-6, "(b) 0-10 ms"),

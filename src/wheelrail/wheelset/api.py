@@ -30,7 +30,7 @@ def wheelset_receptance(
 def wheelset_greens_functions(
     ws: Wheelset, *, speed: float = 0.0, source: str = "model", f_max_hz: float = 4000.0
 ) -> WheelsetGreensFunctions:
-    """The Green's functions ``G^W``, ``G^O`` of Eqs. (4), (6) at train ``speed``.
+    """Compute the Green's functions ``G^W``, ``G^O`` of Eqs. (4), (6) at train ``speed``.
 
     Parameters
     ----------

@@ -59,6 +59,7 @@ class Wheelset(TomlForm, ABC):
     _kinds: ClassVar[dict[str, type[Wheelset]]] = {}
 
     def __init_subclass__(cls, **kwargs):
+        """Register a subclass that sets ``kind`` under that name, for :meth:`from_dict`."""
         super().__init_subclass__(**kwargs)
         if "kind" in cls.__dict__:
             Wheelset._kinds[cls.kind] = cls
@@ -68,10 +69,12 @@ class Wheelset(TomlForm, ABC):
         # A kind provides these as dataclass fields or as read-only properties; declared here
         # for the type checker only, since a property here would block a subclass's field.
         @property
-        def mass(self) -> float: ...
+        def mass(self) -> float:
+            """Total wheelset mass, kg."""
 
         @property
-        def radius(self) -> float: ...
+        def radius(self) -> float:
+            """Rolling radius, m."""
 
     @property
     def half_mass(self) -> float:
@@ -134,7 +137,7 @@ class Wheelset(TomlForm, ABC):
     def modal_parameters(
         self, *, speed: float = 0.0, load: str = "contact", f_max_hz: float = 4000.0
     ) -> ModeTable:
-        """The Eq. (2) modes ``(f_s, zeta_s, A_s)`` of ``Q^W`` or ``Q^O`` up to ``f_max_hz``.
+        """Return the Eq. (2) modes ``(f_s, zeta_s, A_s)`` of ``Q^W`` or ``Q^O`` up to ``f_max_hz``.
 
         Parameters
         ----------
@@ -173,7 +176,7 @@ class Wheelset(TomlForm, ABC):
     # ---- construction -------------------------------------------------------------------------
     @staticmethod
     def paper() -> Wheelset:
-        """The paper's flexible CRH-type wheelset (Section 3.1), R = 0.43 m.
+        """Build the paper's flexible CRH-type wheelset (Section 3.1), R = 0.43 m.
 
         The paper states 1105.2 kg; the FE model of the default geometry weighs 1104.8 kg
         (its :attr:`mass`), which is the value its receptances and Green's functions use.
@@ -184,7 +187,7 @@ class Wheelset(TomlForm, ABC):
 
     @staticmethod
     def flexible(**options) -> Wheelset:
-        """A flexible FE wheelset from ``FlexibleWheelset``'s fields, validated here.
+        """Build a flexible FE wheelset from ``FlexibleWheelset``'s fields, validated here.
 
         ``options``: ``geometry=WheelsetGeometry(...)``, ``mesh_size``, ``orders``,
         ``loss_factor``, ... (see :class:`~wheelrail.wheelset.flexible.FlexibleWheelset`).
@@ -195,7 +198,7 @@ class Wheelset(TomlForm, ABC):
 
     @staticmethod
     def rigid(mass: float = WHEELSET_MASS, radius: float = WHEELSET_RADIUS) -> Wheelset:
-        """A rigid wheelset of total ``mass`` (kg) and rolling ``radius`` (m) (Ref. [20])."""
+        """Build a rigid wheelset of total ``mass`` (kg) and rolling ``radius`` (m) (Ref. [20])."""
         return RigidWheelset(mass=mass, radius=radius)
 
     @staticmethod
@@ -205,7 +208,7 @@ class Wheelset(TomlForm, ABC):
         contact_modes: Iterable[tuple[float, float, float]] = (),
         axle_modes: Iterable[tuple[float, float, float]] = (),
     ) -> Wheelset:
-        """A rigid body of total ``mass`` (kg) plus tables of elastic modes.
+        """Build a rigid body of total ``mass`` (kg) plus tables of elastic modes.
 
         Parameters
         ----------
@@ -236,7 +239,7 @@ class Wheelset(TomlForm, ABC):
         participation: str = "eq5",
         **ema_options,
     ) -> Wheelset:
-        """A wheelset from a measured driving-point receptance at the contact point.
+        """Build a wheelset from a measured driving-point receptance at the contact point.
 
         The file (CSV ``f_hz, re, im`` or UFF dataset 58, see :mod:`.measured`) holds the total
         receptance of the half wheelset, ``Q^W`` in m/N.  Its low-frequency part must agree
@@ -303,11 +306,12 @@ class RigidWheelset(Wheelset):
     radius: float
 
     def __post_init__(self):
+        """Check and normalise the fields; a bad one raises ``ValueError`` naming it."""
         object.__setattr__(self, "mass", positive("mass", self.mass, "kg"))
         object.__setattr__(self, "radius", positive("radius", self.radius, "m"))
 
     def table(self, load: str) -> ModeTable:
-        """The elastic modes of the receptance for ``load`` (none for a rigid wheelset)."""
+        """Return the elastic modes of the receptance for ``load`` (none for a rigid wheelset)."""
         return NO_MODES
 
     def _receptance(self, freq_hz, speed, load):
@@ -349,13 +353,14 @@ class ModalWheelset(RigidWheelset):
     axle_modes: ModeTable = NO_MODES
 
     def __post_init__(self):
+        """Check the mass, the radius and that both tables are ``ModeTable`` s."""
         super().__post_init__()
         for name in ("contact_modes", "axle_modes"):
             if not isinstance(getattr(self, name), ModeTable):
                 raise ValueError(f"{name} must be a ModeTable; use Wheelset.from_modes for rows")
 
     def table(self, load: str) -> ModeTable:
-        """The elastic modes of ``Q^W`` (``load="contact"``) or ``Q^O`` (``"axle"``)."""
+        """Return the elastic modes of ``Q^W`` (``load="contact"``) or ``Q^O`` (``"axle"``)."""
         return self.contact_modes if load == "contact" else self.axle_modes
 
     def to_dict(self) -> dict:
@@ -379,7 +384,7 @@ class ModalWheelset(RigidWheelset):
 
 
 def mode_table(name: str, rows) -> ModeTable:
-    """A :class:`ModeTable` from ``(f_hz, zeta, A)`` rows; a bad table raises naming ``name``."""
+    """Build a :class:`ModeTable` from ``(f_hz, zeta, A)`` rows (``ValueError`` names ``name``)."""
     try:
         return ModeTable.from_rows(rows)
     except (ValueError, TypeError) as exc:

@@ -281,7 +281,7 @@ def _uniform_band(freq, q2, lo, hi):
 
 
 def _lscf_guess(f_band, q_band, peaks_hz, order) -> tuple[np.ndarray, np.ndarray]:
-    """Initial ``(f, zeta)`` per peak from sdypy-EMA's LSCF and its stable-pole selection."""
+    """Estimate ``(f, zeta)`` per peak with sdypy-EMA's LSCF and its stable-pole selection."""
     from sdypy import EMA
 
     # LSCF maps [0, f_top] onto the unit circle; a narrow band high up would cover a tiny arc

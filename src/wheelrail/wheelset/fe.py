@@ -122,9 +122,12 @@ class AxisymmetricFE:
         self._dofs = dofs.reshape(len(mesh.elements), 18)
 
     def mass_properties(self) -> dict[str, float]:
-        """Mass properties integrated over the mesh (same keys and meaning as
-        :meth:`WheelsetGeometry.mass_properties`): ``mass``, ``half_mass``, ``half_centre_y``,
-        ``inertia_axle``, ``inertia_diameter``."""
+        """Integrate the mass properties over the mesh.
+
+        Same keys and meaning as
+        :meth:`WheelsetGeometry.mass_properties`: ``mass``, ``half_mass``, ``half_centre_y``,
+        ``inertia_axle``, ``inertia_diameter``.
+        """
         dm = self.density * self._dV
         half = float(dm.sum())
         return {
@@ -144,8 +147,10 @@ class AxisymmetricFE:
         return K
 
     def _vector_form(self, n_rows: int, rows: list[tuple[int, int, str]]) -> np.ndarray:
-        """Operator ``(e, q, n_rows, 18)`` from ``(row, component, kind)`` entries, where kind is
-        ``N/r``, ``-N/r``, ``dr``, ``dy`` or ``dr-N/r``."""
+        """Build the operator ``(e, q, n_rows, 18)`` from ``(row, component, kind)`` entries.
+
+        The kind is ``N/r``, ``-N/r``, ``dr``, ``dy`` or ``dr-N/r``.
+        """
         e, q = self._r.shape
         B = np.zeros((e, q, n_rows, 6, 3))
         Nr = self._N[None] / self._r[..., None]
@@ -204,8 +209,10 @@ class AxisymmetricFE:
         return self._parts_in_m(Ba, self.elasticity, Bb)
 
     def _parts_in_m(self, A, D, B) -> tuple[sp.csr_matrix, sp.csr_matrix, sp.csr_matrix]:
-        """Assembled ``(A'DA, A'DB + B'DA, B'DB)``: an operator ``A + m*B`` gives the form
-        ``P0 + m*P1 + m^2*P2`` (see :func:`_in_m`)."""
+        """Assemble ``(A'DA, A'DB + B'DA, B'DB)``, the form of an operator ``A + m*B``.
+
+        The form is ``P0 + m*P1 + m^2*P2`` (see :func:`_in_m`).
+        """
         kab = self._bilinear(A, D, B)
         return (
             self._assemble(self._bilinear(A, D, A)),
@@ -245,8 +252,10 @@ class AxisymmetricFE:
 
     @cached_property
     def prestress(self) -> np.ndarray:
-        """Centrifugal prestress at ``Omega_y = 1 rad/s`` at every quadrature point (Pa per
-        (rad/s)^2): ``(e, q, 4)`` with ``sigma_rr, sigma_tt, sigma_yy, sigma_ry``."""
+        """Compute the centrifugal prestress at ``Omega_y = 1 rad/s`` at every quadrature point.
+
+        In Pa per (rad/s)^2: ``(e, q, 4)`` with ``sigma_rr, sigma_tt, sigma_yy, sigma_ry``.
+        """
         K0 = self._stiffness_parts[0]
         f = np.zeros(self.n_dofs)
         body = self.density * self._r  # rho * Omega^2 * r with Omega = 1
@@ -302,7 +311,7 @@ class AxisymmetricFE:
         )
 
     def _fixed(self, m: int) -> tuple[np.ndarray, np.ndarray]:
-        """Fixed dofs ``(n_nodes, 3)`` and nodes whose ``V_theta`` is slaved to ``U_r``."""
+        """Return the fixed dofs ``(n_nodes, 3)`` and nodes whose ``V_theta`` follows ``U_r``."""
         nodes = self.mesh.nodes
         on_axis = nodes[:, 0] == 0.0
         fixed = np.zeros((self.mesh.n_nodes, 3), dtype=bool)
@@ -319,13 +328,16 @@ class AxisymmetricFE:
         return fixed, slave
 
     def contact_load(self) -> np.ndarray:
-        """Unit radial force at the contact node, any order (``2*pi*f_m`` of a ``delta(theta)``)."""
+        """Return the unit radial force at the contact node, any order.
+
+        It is ``2*pi*f_m`` of a ``delta(theta)``.
+        """
         f = np.zeros(self.n_dofs)
         f[3 * self.mesh.contact_node] = 1.0
         return f
 
     def axle_load(self) -> np.ndarray:
-        """Unit vertical force on the journal ring, orders ``m = +-1`` in folded variables.
+        """Return the unit vertical force on the journal ring, ``m = +-1``, in folded variables.
 
         A vertical force spread uniformly round the journal is ``cos(theta) e_r - sin(theta)
         e_theta`` per ``2*pi``; its ``m = +-1`` parts are ``(1/2, +-i/2, 0)``, i.e.

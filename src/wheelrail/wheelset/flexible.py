@@ -175,6 +175,7 @@ class FlexibleWheelset(Wheelset):
     stress_stiffening: bool = True
 
     def __post_init__(self) -> None:
+        """Check the fields and refuse a model too large to build (``ValueError`` names why)."""
         if not isinstance(self.geometry, WheelsetGeometry):
             raise ValueError(
                 f"geometry must be a WheelsetGeometry, got {type(self.geometry).__name__}"
@@ -226,7 +227,7 @@ class FlexibleWheelset(Wheelset):
 
     @classmethod
     def paper(cls) -> FlexibleWheelset:
-        """The paper's wheelset (Section 3.1): default CRH-type geometry, M = 10, eta = 0.002.
+        """Build the paper's wheelset (Section 3.1): default CRH-type geometry, M = 10, eta = 0.002.
 
         The paper states 1105.2 kg; this model of it weighs 1104.8 kg (:attr:`mass`).
         """
@@ -276,7 +277,7 @@ class FlexibleWheelset(Wheelset):
         return self._model.mesh
 
     def reduced_order(self, m: int) -> ReducedOrder:
-        """The reduced matrices of order ``|m|`` (``0 <= m <= orders``)."""
+        """Return the reduced matrices of order ``|m|`` (``0 <= m <= orders``)."""
         return self._model.orders[v.integer("m", m, 0, self.orders)]
 
     # ------------------------------------------------------------ simple properties
@@ -400,7 +401,7 @@ class FlexibleWheelset(Wheelset):
         return ModeTable(np.abs(p[keep]) / (2 * np.pi), p[keep].imag / np.abs(p[keep]), A[keep])
 
     def _residual(self, speed: float, load: str, f_max_hz: float) -> float:
-        """The compliance of the modes above ``f_max_hz`` (:func:`.modal.residual_compliance`)."""
+        """Return the compliance of the modes above ``f_max_hz`` (see ``residual_compliance``)."""
         table = self._modal_parameters(speed, load, f_max_hz)
         f = np.linspace(10.0, 0.5 * f_max_hz, 801)
         elastic = self._receptance(f, speed, load) - rigid_receptance(self.half_mass, f)

@@ -160,6 +160,7 @@ class WheelsetGeometry:
     brake_disc_thickness: float = 0.06
 
     def __post_init__(self) -> None:
+        """Check the fields; a bad one raises ``ValueError`` naming it."""
         for f in fields(self):
             if f.name == "brake_disc_y":
                 continue

@@ -55,6 +55,7 @@ class MeasuredReceptance:
     source: str = ""
 
     def __post_init__(self):
+        """Check the FRF and store it as read-only arrays (``ValueError`` names a bad value)."""
         f, q = check_frf(self.freq_hz, self.values, where=self.source)
         f.flags.writeable = False
         q.flags.writeable = False
@@ -62,7 +63,7 @@ class MeasuredReceptance:
         object.__setattr__(self, "values", q)
 
     def band(self, f_min_hz: float, f_max_hz: float) -> MeasuredReceptance:
-        """The part within ``[f_min_hz, f_max_hz]``; raises if the data do not cover it."""
+        """Return the part within ``[f_min_hz, f_max_hz]``; raises if the data do not cover it."""
         f = self.freq_hz
         # Half a step of tolerance: a grid ending at 3999.9 Hz "covers" 4000 Hz.
         tol = 0.5 * float(np.min(np.diff(f)))
@@ -233,7 +234,7 @@ def measured_modes(
     participation: str = "eq5",
     **ema_options,
 ) -> ModeTable:
-    """The Eq. (2) modes of a measured total receptance of a half wheelset of mass ``half_mass``.
+    """Identify the Eq. (2) modes of a measured receptance of a half wheelset of ``half_mass``.
 
     Parameters
     ----------

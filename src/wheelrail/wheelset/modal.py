@@ -57,6 +57,7 @@ class ModeTable:
     A: np.ndarray
 
     def __post_init__(self):
+        """Check the three arrays and store them as read-only float arrays of one length."""
         arrays = {}
         for name in ("f_hz", "zeta", "A"):
             arr = np.array(getattr(self, name), dtype=float).reshape(-1)
@@ -89,11 +90,12 @@ class ModeTable:
         return cls(f, z, a)
 
     def rows(self) -> list[tuple[float, float, float]]:
-        """The table as a list of ``(f_hz, zeta, A)`` tuples."""
+        """Return the table as a list of ``(f_hz, zeta, A)`` tuples."""
         rows = zip(self.f_hz, self.zeta, self.A, strict=True)
         return [(float(f), float(z), float(a)) for f, z, a in rows]
 
     def __len__(self) -> int:
+        """Return the number of modes."""
         return int(self.f_hz.size)
 
     def __iter__(self):
@@ -101,6 +103,7 @@ class ModeTable:
         return iter(self.rows())
 
     def __repr__(self) -> str:
+        """Show the number of modes and their frequency range."""
         if not len(self):
             return "ModeTable(no modes)"
         return f"ModeTable({len(self)} modes, {self.f_hz.min():.6g}-{self.f_hz.max():.6g} Hz)"
@@ -111,8 +114,10 @@ class ModeTable:
         return 2.0 * np.pi * self.f_hz
 
     def receptance(self, freq_hz) -> np.ndarray:
-        """Elastic receptance ``Q_2`` of Eq. (2), m/N, at ``freq_hz`` (Hz, any shape, may be
-        negative); the result has the shape of ``freq_hz``."""
+        """Return the elastic receptance ``Q_2`` of Eq. (2), m/N, at ``freq_hz``.
+
+        ``freq_hz`` (Hz) may have any shape and be negative; the result has its shape.
+        """
         om = 2.0 * np.pi * finite_array("freq_hz", freq_hz, "Hz")[..., None]
         ws = self.omega
         return np.sum(self.A / (ws**2 + 2j * self.zeta * ws * om - om**2), axis=-1)
@@ -298,6 +303,7 @@ class WheelsetGreensFunctions:
     axle_residual: float = 0.0
 
     def __post_init__(self):
+        """Check and normalise the fields; a bad one raises ``ValueError`` naming it."""
         object.__setattr__(self, "half_mass", positive("half_mass", self.half_mass, "kg"))
 
     def contact(self, t, order: int = 0) -> np.ndarray:
@@ -312,7 +318,7 @@ class WheelsetGreensFunctions:
         return greens_function(self.half_mass, self.axle_modes, t, order)
 
     def receptance(self, freq_hz, load: str = "contact") -> np.ndarray:
-        """The receptance these functions represent, m/N, at ``freq_hz`` (Hz, any shape).
+        """Return the receptance these functions represent, m/N, at ``freq_hz`` (Hz, any shape).
 
         ``-1/(m_w Omega^2) + Q_2 + U``: the rigid part, Eq. (2) with :attr:`modes`
         (``load="contact"``) or :attr:`axle_modes` (``"axle"``), and the residual compliance.

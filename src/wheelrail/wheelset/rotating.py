@@ -202,7 +202,7 @@ class PoleSet:
     axle_residues: np.ndarray
 
     def residues(self, load: str) -> np.ndarray:
-        """The residues for ``load`` (``"contact"`` or ``"axle"``), aligned with :attr:`poles`."""
+        """Return the residues for ``load``, ``"contact"`` or ``"axle"``, aligned with ``poles``."""
         at_contact = choice("load", load, ("contact", "axle")) == "contact"
         return self.contact_residues if at_contact else self.axle_residues
 
