@@ -17,6 +17,7 @@ import tomllib
 import zipfile
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import wheelrail
@@ -59,7 +60,7 @@ def test_every_import_is_declared_and_every_dependency_imported():
     project = PYPROJECT["project"]
     required = {_requirement_name(r) for r in project["dependencies"]}
     extras = project["optional-dependencies"]
-    optional = {_requirement_name(r) for name in ("plot", "sweep") for r in extras[name]}
+    optional = {_requirement_name(r) for name in ("plot", "sweep", "ema") for r in extras[name]}
     imported = _third_party_imports()
     assert imported <= required | optional, "imported but not declared"
     assert required - imported <= DECLARED_AHEAD_OF_USE, "declared but never imported"
@@ -106,6 +107,21 @@ def test_import_leaves_heavy_optional_modules_unloaded():
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                             check=True, timeout=120)
     assert result.stdout.split() == []
+
+
+
+def test_missing_ema_extra_says_what_to_install(monkeypatch, tmp_path):
+    from wheelrail.paper import frequency_grid
+    from wheelrail.wheelset import ModeTable, identify_modes, read_frf
+
+    for module in ("pyuff", "sdypy"):
+        monkeypatch.setitem(sys.modules, module, None)  # as if not installed
+    with pytest.raises(ImportError, match=re.escape("pip install 'wheelrail[ema]'")):
+        read_frf(tmp_path / "measured.uff")
+    grid = frequency_grid()
+    table = ModeTable([340.0], [1e-3], [1e-9 * (2 * np.pi * 340.0) ** 2])
+    with pytest.raises(ImportError, match=re.escape("pip install 'wheelrail[ema]'")):
+        identify_modes(grid, table.receptance(grid))
 
 def _run(args, *, cwd, env, check=True, timeout=600):
     result = subprocess.run(args, cwd=cwd, env=env, capture_output=True, text=True,

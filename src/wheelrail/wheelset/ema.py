@@ -282,7 +282,12 @@ def _uniform_band(freq, q2, lo, hi):
 
 def _lscf_guess(f_band, q_band, peaks_hz, order) -> tuple[np.ndarray, np.ndarray]:
     """Estimate ``(f, zeta)`` per peak with sdypy-EMA's LSCF and its stable-pole selection."""
-    from sdypy import EMA
+    try:
+        from sdypy import EMA
+    except ImportError as err:
+        raise ImportError(
+            "the EMA identification needs sdypy-EMA: pip install 'wheelrail[ema]'"
+        ) from err
 
     # LSCF maps [0, f_top] onto the unit circle; a narrow band high up would cover a tiny arc
     # and make its normal equations singular.  Shifting the frequency axis down (exact for a

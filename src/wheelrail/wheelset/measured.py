@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from types import ModuleType
 
 import numpy as np
 
@@ -159,7 +160,7 @@ def read_uff(path, *, dataset: int | None = None) -> MeasuredReceptance:
     dataset : int, optional
         Index among the file's FRF datasets; required when the file holds more than one.
     """
-    import pyuff
+    pyuff = _pyuff()
 
     path = Path(path)
     try:
@@ -195,9 +196,18 @@ def read_uff(path, *, dataset: int | None = None) -> MeasuredReceptance:
     return MeasuredReceptance(f, h, path.name)
 
 
+def _pyuff() -> ModuleType:
+    """Import pyuff on first use, saying which extra provides it if it is missing."""
+    try:
+        import pyuff
+    except ImportError as err:
+        raise ImportError("UFF files need pyuff: pip install 'wheelrail[ema]'") from err
+    return pyuff
+
+
 def write_uff(path, freq_hz, values) -> None:
     """Write a receptance as one UFF dataset 58 (ASCII, displacement per force)."""
-    import pyuff
+    pyuff = _pyuff()
 
     ds = pyuff.prepare_58(
         binary=0,
