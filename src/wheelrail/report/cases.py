@@ -17,7 +17,7 @@ from .. import paper
 from ..excitation import HarmonicRoughness, Indentation, Polygonisation
 from ..scenario import Axle, Scenario
 from ..track.params import Track
-from ..wheelset import Wheelset
+from ..wheelset import FlexibleWheelset, Wheelset
 
 #: Time step of the impact cases, s: the paper's 6.25e-5 s gives an indentation peak about 4 %
 #: low (the force peaks only ~0.2 ms after contact is regained); half of it is within 0.2 %.
@@ -139,7 +139,7 @@ def resonant_wavelengths(wheelset: Wheelset | None = None,
     The wheelset must be flexible; the default is the paper's FE wheelset.
     """
     ws = wheelset or Wheelset.paper()
-    if not hasattr(ws, "resonance_pairs"):
+    if not isinstance(ws, FlexibleWheelset):
         raise ValueError("resonant_wavelengths needs a flexible wheelset (Wheelset.paper()), got "
                          f"{type(ws).__name__}")
     paper_m2 = next(row.f0_hz for row in paper.TABLE_2 if row.m == 2)
