@@ -12,7 +12,7 @@ from reference.wheelset_direct import direct_receptance
 
 from wheelrail.paper import TABLE_2, kmh_to_ms
 from wheelrail.wheelset.flexible import FlexibleWheelset
-from wheelrail.wheelset.rotating import order_poles, receptance_from_poles
+from wheelrail.wheelset.rotating import PoleSet, order_poles, receptance_from_poles
 
 #: Table 2 of the paper: (m, natural frequency at rest in Hz)
 TABLE2 = [(row.m, row.f0_hz) for row in TABLE_2]
@@ -253,3 +253,12 @@ def test_table2_data_is_transcribed_consistently():
                 assert pair[0] < row.f0_hz < pair[1]
                 within = pair[1] - pair[0] < 2 * row.m * omega_hz
                 assert within == (row.f0_hz != 3797.0), row
+
+
+def test_pole_set_gives_the_residues_of_the_load_asked_for():
+    ps = PoleSet(order=2, branch=1, poles=np.array([1.0 + 0.1j, 2.0 + 0.2j]),
+                 contact_residues=np.array([3.0j, 4.0j]), axle_residues=np.zeros(2, complex))
+    assert ps.residues("contact") is ps.contact_residues
+    assert ps.residues("axle") is ps.axle_residues
+    with pytest.raises(ValueError, match="load"):
+        ps.residues("wheel")
