@@ -40,6 +40,7 @@ import copy
 import dataclasses
 import math
 import tomllib
+from collections.abc import Callable
 from pathlib import Path
 
 from ._toml import table_fields
@@ -55,7 +56,8 @@ _SCENARIO_KEYS = ("speed", "speed_kmh", "distance", "track", "wheelsets") + tupl
     if name not in ("track", "speed", "distance", "wheelsets")
 )
 _AXLE_KEYS = ("wheelset", "position", "static_load", "roughness")
-_NAMED_WHEELSETS = {"paper": Wheelset.paper, "rigid": Wheelset.rigid}
+_NAMED_WHEELSETS: dict[str, Callable[[], Wheelset]] = {"paper": Wheelset.paper,
+                                                    "rigid": Wheelset.rigid}
 # A wheelset table of these kinds starts from the named wheelset and overrides single keys.
 _DEFAULT_OF_KIND = {"flexible": "paper", "rigid": "rigid"}
 _NAMED_SPECTRA = {"iso3095": RandomRoughness.iso3095}

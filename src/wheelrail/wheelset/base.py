@@ -26,6 +26,9 @@ from .._validate import choice, finite_array, non_negative, positive
 from ..paper import WHEELSET_MASS, WHEELSET_RADIUS
 from .modal import ModeTable, rigid_receptance
 
+if TYPE_CHECKING:
+    from .flexible import FlexibleWheelset
+
 #: where the unit harmonic force acts: at the contact points or at the axle boxes
 LOADS = ("contact", "axle")
 NO_MODES = ModeTable.from_rows([])
@@ -175,7 +178,7 @@ class Wheelset(TomlForm, ABC):
 
     # ---- construction -------------------------------------------------------------------------
     @staticmethod
-    def paper() -> Wheelset:
+    def paper() -> FlexibleWheelset:
         """Build the paper's flexible CRH-type wheelset (Section 3.1), R = 0.43 m.
 
         The paper states 1105.2 kg; the FE model of the default geometry weighs 1104.8 kg
@@ -186,7 +189,7 @@ class Wheelset(TomlForm, ABC):
         return FlexibleWheelset.paper()
 
     @staticmethod
-    def flexible(**options) -> Wheelset:
+    def flexible(**options) -> FlexibleWheelset:
         """Build a flexible FE wheelset from ``FlexibleWheelset``'s fields, validated here.
 
         ``options``: ``geometry=WheelsetGeometry(...)``, ``mesh_size``, ``orders``,
@@ -197,7 +200,7 @@ class Wheelset(TomlForm, ABC):
         return FlexibleWheelset(**options)
 
     @staticmethod
-    def rigid(mass: float = WHEELSET_MASS, radius: float = WHEELSET_RADIUS) -> Wheelset:
+    def rigid(mass: float = WHEELSET_MASS, radius: float = WHEELSET_RADIUS) -> RigidWheelset:
         """Build a rigid wheelset of total ``mass`` (kg) and rolling ``radius`` (m) (Ref. [20])."""
         return RigidWheelset(mass=mass, radius=radius)
 
@@ -207,7 +210,7 @@ class Wheelset(TomlForm, ABC):
         radius: float,
         contact_modes: Iterable[tuple[float, float, float]] = (),
         axle_modes: Iterable[tuple[float, float, float]] = (),
-    ) -> Wheelset:
+    ) -> ModalWheelset:
         """Build a rigid body of total ``mass`` (kg) plus tables of elastic modes.
 
         Parameters
@@ -238,7 +241,7 @@ class Wheelset(TomlForm, ABC):
         f_max_hz: float | None = None,
         participation: str = "eq5",
         **ema_options,
-    ) -> Wheelset:
+    ) -> ModalWheelset:
         """Build a wheelset from a measured driving-point receptance at the contact point.
 
         The file (CSV ``f_hz, re, im`` or UFF dataset 58, see :mod:`.measured`) holds the total
