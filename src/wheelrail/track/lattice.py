@@ -44,11 +44,12 @@ def regular_omega(w):
 @numba.njit(cache=True, inline="always")
 def _phi(u, pole, inv_u, e_eps, eps):
     """``1/(1 - exp(-u)) - exp(u*eps)/u`` given ``pole = 1/(1 - exp(-u))``, ``inv_u = 1/u`` (both
-    shared by every ``eps``; unused for small ``u``) and ``e_eps = exp(u*eps)``.
+    shared by every ``eps``; zero for small ``u``, see :func:`_pole_parts`) and
+    ``e_eps = exp(u*eps)``.
 
     Regular at ``u = 0`` (the two poles cancel); a Taylor series there keeps every digit.
     """
-    if abs(u) > 0.05:
+    if inv_u != 0j:
         return pole - e_eps * inv_u
     e2 = eps * eps
     return (0.5 - eps) + u * ((1.0 / 12.0 - 0.5 * e2) + u * (-e2 * eps / 6.0 + u * (
@@ -56,20 +57,36 @@ def _phi(u, pole, inv_u, e_eps, eps):
 
 
 @numba.njit(cache=True, inline="always")
+def reciprocal(z):
+    """``1/z`` with one real division (the magnitudes met here are far from over- or underflow,
+    so the scaling of a general complex division is not needed)."""
+    return z.conjugate() * (1.0 / (z.real * z.real + z.imag * z.imag))
+
+
+@numba.njit(cache=True, inline="always")
+def _exp_pair(k, x):
+    """``(exp(-i*k*x), exp(i*k*x))`` for complex ``k`` and real ``x``: one real exponential and
+    one phase serve both."""
+    phase = complex(math.cos(k.real * x), -math.sin(k.real * x))
+    grow = math.exp(k.imag * x)
+    return phase * grow, phase.conjugate() * (1.0 / grow)
+
+
+@numba.njit(cache=True, inline="always")
 def _pole_parts(u, e_minus):
-    """``(1/(1 - exp(-u)), 1/u)`` for :func:`_phi` from ``e_minus = exp(-u)`` (zeros where
-    :func:`_phi` uses its series)."""
-    if abs(u) > 0.05:
-        return 1.0 / (1.0 - e_minus), 1.0 / u
+    """``(1/(1 - exp(-u)), 1/u)`` for :func:`_phi` from ``e_minus = exp(-u)``, or zeros for
+    ``|u| <= 0.05``, where :func:`_phi` uses its series."""
+    if u.real * u.real + u.imag * u.imag > 0.05**2:
+        return reciprocal(1.0 - e_minus), reciprocal(u)
     return 0j, 0j
 
 
 @numba.njit(cache=True)
 def reduced_lattice_triple(d, beta, w, L, EI, kGA, rhoA, rhoI):
-    """``(S'(0), S'(d), S'(-d))`` at one ``(beta, w)``, ``0 <= d < L``, with
-    ``S'(e) = S(e) - H(beta, w)*exp(i*beta*e)/L`` (the lattice sum without its ``m = 0`` term).
+    """``(S'(0), S'(d), S'(-d))`` at one ``(beta, w)``, ``0 <= d < L``.
 
-    Removing the ``m = 0`` term analytically, wave by wave, takes the free-beam pole at
+    ``S'(e) = S(e) - H(beta, w)*exp(i*beta*e)/L`` is the lattice sum without its ``m = 0`` term.
+    Removing that term analytically, wave by wave, takes the free-beam pole at
     ``beta = -+k_r`` out of the geometric series exactly; what is left is regular there.  For
     each wave, with ``u = i*(k + beta)*L`` and ``v = i*(beta - k)*L``,
     ``S'_r(e) = C_r*[exp(-i*k*e)*phi(u, e/L) - exp(i*k*e)*phi(v, e/L)]`` (see :func:`_phi`).
@@ -77,20 +94,18 @@ def reduced_lattice_triple(d, beta, w, L, EI, kGA, rhoA, rhoI):
     """
     k1, c1, k2, c2 = waves(regular_omega(w), EI, kGA, rhoA, rhoI)
     eps = d / L
-    eb_l = np.exp(1j * beta * L)
-    eb_d = np.exp(1j * beta * d)
+    # Divisions and exponentials are the costly operations here: each phase is formed once with
+    # its inverse (a conjugate, or a real reciprocal for a decaying wave) and then multiplied.
+    eb_l = complex(math.cos(beta * L), math.sin(beta * L))
+    eb_d = complex(math.cos(beta * d), math.sin(beta * d))
+    cb_l = eb_l.conjugate()
+    cb_d = eb_d.conjugate()
     s0 = 0j
     sd = 0j
     sm = 0j
-    # Divisions are the costly operations here: every inverse is formed once (those of the
-    # unit-modulus exp(i*beta*...) as conjugates) and multiplied.
-    cb_l = np.conj(eb_l)
-    cb_d = np.conj(eb_d)
     for k, c in ((k1, c1), (k2, c2)):
-        ek_l = np.exp(-1j * k * L)
-        ek_d = np.exp(-1j * k * d)
-        ik_l = 1.0 / ek_l
-        ik_d = 1.0 / ek_d
+        ek_l, ik_l = _exp_pair(k, L)
+        ek_d, ik_d = _exp_pair(k, d)
         u = 1j * (k + beta) * L
         v = 1j * (beta - k) * L
         pu, iu = _pole_parts(u, ek_l * cb_l)  # exp(-u)

@@ -36,7 +36,7 @@ import numpy as np
 
 from .._validate import finite_array, non_negative, positive
 from .beam import beam_constants, receptance_scalar
-from .lattice import reduced_lattice_triple, regular_omega
+from .lattice import reciprocal, reduced_lattice_triple, regular_omega
 from .params import Track, support_stiffness_of
 from .stationary import check_track_scales
 
@@ -200,8 +200,11 @@ def _harmonics_kernel(track, speed, omega, offsets, js, quad):
     evaluations = np.zeros(len(omega), dtype=np.int64)
     converged = np.zeros(len(omega), dtype=np.bool_)
     params = np.array([EI, kGA, rhoA, rhoI, L, speed, tail, b_reg, *track.support_constants()])
-    args = (omega, edges, quad.rtol, quad.max_bisections, js.astype(np.int64), offsets, e, params,
-            q, evaluations, converged)
+    # Offsets as distinct distances |x'| and signed indices into them (see _panel).
+    distances, index = np.unique(np.abs(offsets), return_inverse=True)
+    sides = np.where(offsets < 0, -1, 1) * (index.astype(np.int64) + 1)
+    args = (omega, edges, quad.rtol, quad.max_bisections, js.astype(np.int64), offsets, distances,
+            sides, e, params, q, evaluations, converged)
     # Threads take interleaved frequencies: the work per frequency grows with it, so contiguous
     # blocks would leave the thread with the low half idle.
     n_threads = max(1, min(numba.get_num_threads(), len(omega)))
@@ -275,20 +278,19 @@ def _integrand(Om, kap, shift, e, params, cos_e, sin_e, j0, re, im):
     d = e[1] - e[0] if P == 2 else 0.0
     s0, sd, sm = reduced_lattice_triple(d, kap, w, L, EI, kGA, rhoA, rhoI)
     a00 = 1.0 + s * s0
-    v0 = np.exp(1j * kap * e[0])
     if P == 1:
-        uy0 = 1.0 / a00  # conj(v0) * v0 / a00
+        uy0 = reciprocal(a00)  # conj(v0) * v0 / a00
         uy1 = 0j
     else:
-        # e = (-d/2, d/2): v1 = conj(v0), so one exponential serves both springs.
-        v1 = np.conj(v0)
-        det = a00 * a00 - (s * sm) * (s * sd)
-        uy0 = v1 * (a00 * v0 - s * sm * v1) / det
-        uy1 = v0 * (a00 * v1 - s * sd * v0) / det
+        # e = (-d/2, d/2): v1 = conj(v0) = 1/v0, so y'_p v_p needs v0^2 only.
+        v0_sq = complex(math.cos(2.0 * kap * e[0]), math.sin(2.0 * kap * e[0]))
+        inv_det = reciprocal(a00 * a00 - (s * sm) * (s * sd))
+        uy0 = (a00 - s * sm * v0_sq.conjugate()) * inv_det
+        uy1 = (a00 - s * sd * v0_sq) * inv_det
     x = uy0 + uy1
     shear_part = EI * kap * kap + kGA - rhoI * w2
     inv_hk = ((kGA * kap * kap - rhoA * w2) * shear_part - kGA * kGA * kap * kap) / shear_part
-    inv_d = 1.0 / (inv_hk + s * x / L)
+    inv_d = reciprocal(inv_hk + s * x / L)
     scale = -s * inv_d / L
     even = scale * (uy0 + uy1)
     odd = scale * 1j * (uy0 - uy1)
@@ -304,50 +306,63 @@ def _integrand(Om, kap, shift, e, params, cos_e, sin_e, j0, re, im):
 
 
 @numba.njit(cache=True, nogil=True, fastmath={"nsz", "arcp", "contract", "reassoc"})
-def _panel(Om, a, b, shift, offsets, e, params, cos_e, sin_e, j0, scratch, kron):
+def _panel(Om, a, b, shift, distances, sides, e, params, cos_e, sin_e, j0, values, sums, kron):
     """Kronrod sums over [a, b] into ``kron``; returns the largest ``|Kronrod - Gauss|``.
 
     The integrand is evaluated once per node for every harmonic, then each panel's nodes are
-    contracted with the weights times ``exp(i*kappa*x')`` per offset (the Gauss sum over its own
-    seven nodes only), in real arithmetic with the harmonics innermost so that the contraction
-    vectorises.  ``scratch`` (``(34, n_j)``) is working space.
+    contracted with the weights times ``exp(i*kappa*x')``, in real arithmetic with the harmonics
+    innermost so that the contraction vectorises.  The offsets come as distances ``|x'|``
+    (``distances``) and, per offset, the index of its distance times its sign (``sides``,
+    ``+-(index + 1)``): with ``f = re + i*im`` and ``exp(i*kappa*|x'|) = c + i*s`` the four real
+    sums ``A = sum w*re*c``, ``B = sum w*im*s``, ``C = sum w*re*s``, ``D = sum w*im*c`` give
+    ``(A - B) + i*(C + D)`` at ``+|x'|`` and ``(A + B) + i*(D - C)`` at ``-|x'|``, so a pair of
+    offsets ``+-x'`` costs one.  The Gauss sums run over the Gauss rule's own seven nodes.
+    ``scratch`` (``(38, n_j)``) is working space.
     """
     mid = 0.5 * (a + b)
     half = 0.5 * (b - a)
     n_j, n_x = kron.shape
-    re = scratch[:15]
-    im = scratch[15:30]
-    kr, ki, gr, gi = scratch[30], scratch[31], scratch[32], scratch[33]
+    re = values[:15]
+    im = values[15:]
     for i in range(15):
         _integrand(Om, mid + half * _NODES[i], shift, e, params, cos_e, sin_e, j0, re[i], im[i])
     err = 0.0
-    for ix in range(n_x):
-        kr[:] = 0.0
-        ki[:] = 0.0
-        gr[:] = 0.0
-        gi[:] = 0.0
+    for ir in range(len(distances)):
+        sums[:, :] = 0.0  # A, B, C, D of the Kronrod rule, then of the Gauss rule
         for i in range(15):
-            ux = np.exp(1j * (mid + half * _NODES[i]) * offsets[ix])
-            wr = half * _KRONROD[i] * ux.real
-            wi = half * _KRONROD[i] * ux.imag
-            for jj in range(n_j):
-                kr[jj] += re[i, jj] * wr - im[i, jj] * wi
-                ki[jj] += re[i, jj] * wi + im[i, jj] * wr
+            arg = (mid + half * _NODES[i]) * distances[ir]
+            c = math.cos(arg)
+            s = math.sin(arg)
+            _contract(re[i], im[i], half * _KRONROD[i] * c, half * _KRONROD[i] * s, sums[:4])
             if i % 2 == 1:
-                wr = half * _GAUSS[i] * ux.real
-                wi = half * _GAUSS[i] * ux.imag
-                for jj in range(n_j):
-                    gr[jj] += re[i, jj] * wr - im[i, jj] * wi
-                    gi[jj] += re[i, jj] * wi + im[i, jj] * wr
-        for jj in range(n_j):
-            kron[jj, ix] = complex(kr[jj], ki[jj])
-            err = max(err, math.hypot(kr[jj] - gr[jj], ki[jj] - gi[jj]))
+                _contract(re[i], im[i], half * _GAUSS[i] * c, half * _GAUSS[i] * s, sums[4:])
+        for ix in range(n_x):
+            if abs(sides[ix]) != ir + 1:
+                continue
+            sign = 1.0 if sides[ix] > 0 else -1.0
+            for jj in range(n_j):
+                kr = sums[0, jj] - sign * sums[1, jj]
+                ki = sums[3, jj] + sign * sums[2, jj]
+                gr = sums[4, jj] - sign * sums[5, jj]
+                gi = sums[7, jj] + sign * sums[6, jj]
+                kron[jj, ix] = complex(kr, ki)
+                err = max(err, math.hypot(kr - gr, ki - gi))
     return err
 
 
+@numba.njit(cache=True, nogil=True, fastmath={"nsz", "arcp", "contract", "reassoc"})
+def _contract(re, im, wc, ws, sums):
+    """Add one node's ``(w*re*c, w*im*s, w*re*s, w*im*c)`` to the rows of ``sums``."""
+    for jj in range(len(re)):
+        sums[0, jj] += re[jj] * wc
+        sums[1, jj] += im[jj] * ws
+        sums[2, jj] += re[jj] * ws
+        sums[3, jj] += im[jj] * wc
+
+
 @numba.njit(cache=True, nogil=True)
-def _kernel(first, stride, omega, edges, rtol, max_bisections, js, offsets, e, params, q,
-            evaluations, converged):
+def _kernel(first, stride, omega, edges, rtol, max_bisections, js, offsets, distances, sides, e,
+            params, q, evaluations, converged):
     """``q[io]`` for ``io = first, first + stride, ...`` (the frequencies one thread takes).
 
     Globally adaptive (as QUADPACK's qag): after one pass over the initial panels, the panel with
@@ -370,7 +385,8 @@ def _kernel(first, stride, omega, edges, rtol, max_bisections, js, offsets, e, p
             phase_x[jj, ix] = np.exp(-1j * two_pi * js[jj] * offsets[ix] / L)
     n_initial = len(edges) - 1
     capacity = n_initial + max_bisections + 1
-    scratch = np.empty((34, n_j))
+    values = np.empty((30, n_j))
+    sums = np.empty((8, n_j))
     lo = np.empty(capacity)
     hi = np.empty(capacity)
     err = np.empty(capacity)
@@ -382,8 +398,8 @@ def _kernel(first, stride, omega, edges, rtol, max_bisections, js, offsets, e, p
         budget_used = 0.0
         for ip in range(n_initial):
             lo[ip], hi[ip] = edges[ip], edges[ip + 1]
-            err[ip] = _panel(Om, lo[ip], hi[ip], shift, offsets, e, params, cos_e, sin_e, j0,
-                             scratch, part[ip])
+            err[ip] = _panel(Om, lo[ip], hi[ip], shift, distances, sides, e, params, cos_e,
+                             sin_e, j0, values, sums, part[ip])
             budget_used += err[ip]
             total += part[ip]
         scale = 0.0
@@ -401,11 +417,11 @@ def _kernel(first, stride, omega, edges, rtol, max_bisections, js, offsets, e, p
             mid = 0.5 * (a + b)
             budget_used -= err[worst]
             hi[worst] = mid
-            err[worst] = _panel(Om, a, mid, shift, offsets, e, params, cos_e, sin_e, j0, scratch,
-                                part[worst])
+            err[worst] = _panel(Om, a, mid, shift, distances, sides, e, params, cos_e, sin_e,
+                                j0, values, sums, part[worst])
             lo[n], hi[n] = mid, b
-            err[n] = _panel(Om, mid, b, shift, offsets, e, params, cos_e, sin_e, j0, scratch,
-                            part[n])
+            err[n] = _panel(Om, mid, b, shift, distances, sides, e, params, cos_e, sin_e, j0,
+                            values, sums, part[n])
             budget_used += err[worst] + err[n]
             n += 1
         evaluations[io] = 15 * (2 * n - n_initial)
