@@ -5,7 +5,8 @@ ballasted track's G^R (sleepers on ballast) against the slab track's.
 Run: ``python benchmarks/bench_track.py [--quick]``.  Every cold figure is measured in a fresh
 process with an empty cache (and, for the compile time, an empty Numba cache); wall and CPU time
 are both printed, since a busy machine stretches the first but not the second.  The peak memory
-is the resident maximum of the process that built G^R (imports and compiled code included).
+is the resident maximum of the process that built G^R, printed with what ``import wheelrail`` and
+the compiled kernels take before the build starts.
 """
 
 from __future__ import annotations
@@ -64,17 +65,21 @@ print(json.dumps(out))
 
 BUILD = """
 import json, resource, time
+def peak_mb():
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 import wheelrail as wr
+imported_mb = peak_mb()
 from wheelrail.track.moving import moving_harmonics
 track = wr.Track.{track}()
 moving_harmonics(track, 10.0, [1.0, 2.0], (0.0,), 2)  # compiled code from the cache
+loaded_mb = peak_mb()
 t, c = time.perf_counter(), time.process_time()
 gf = wr.rail_greens_function(track, speed={speed}, offsets={offsets}, df_hz={df},
                              harmonics={harmonics})
 wall, cpu = time.perf_counter() - t, time.process_time() - c
 print(json.dumps(dict(wall=wall, cpu=cpu, evaluations=gf.evaluations,
-                      computed_df=gf.computed_df_hz, g_mb=gf.g.nbytes / 1e6,
-                      rss_mb=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)))
+                      computed_df=gf.computed_df_hz, g_mb=gf.g.nbytes / 1e6, rss_mb=peak_mb(),
+                      imported_mb=imported_mb, loaded_mb=loaded_mb)))
 """
 
 
@@ -131,8 +136,11 @@ def main(quick: bool) -> None:
     print(f"G^R cold, 4 kHz, df = {df} Hz, j = -15..15, offsets 0 and +-2.5 m: wall "
           f"{base['wall']:.2f} s, CPU {base['cpu']:.2f} s; {base['evaluations']:.3g} evaluations "
           f"on a {base['computed_df']} Hz grid, {1e6 * base['cpu'] / base['evaluations']:.2f} "
-          f"CPU-us per evaluation; peak memory {base['rss_mb']:.0f} MB "
-          f"(table {base['g_mb']:.0f} MB)")
+          f"CPU-us per evaluation")
+    print(f"  peak memory {base['rss_mb']:.0f} MB: {base['imported_mb']:.0f} MB after `import "
+          f"wheelrail`, {base['loaded_mb']:.0f} MB with the compiled kernels loaded, the build "
+          f"{base['rss_mb'] - base['loaded_mb']:.0f} MB above that (table "
+          f"{base['g_mb']:.0f} MB)")
 
     ballasted = cold_build(df, 15, (0.0, 2.5, -2.5), track="ballasted")
     print(f"G^R cold, the same for Track.ballasted(): wall {ballasted['wall']:.2f} s, CPU "

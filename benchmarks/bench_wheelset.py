@@ -4,15 +4,20 @@ Stages: gmsh mesh; FE matrices of every order (stiffness, mass, Coriolis, spin s
 prestress solve and stress stiffening); modal reduction per order; poles at 400 km/h;
 receptances ``Q^W`` and ``Q^O`` on the paper's grid (0.5 Hz from 10 to 2000 Hz, 1 Hz from 2000
 to 4000 Hz). Then the whole chain through :class:`FlexibleWheelset` from a cold cache and again
-from the on-disk cache.
+from the on-disk cache, and the cold build in a fresh process with one and with two BLAS threads
+(``threadpoolctl.threadpool_limits``; the sparse factorisations and ARPACK call BLAS).
 
 Run: ``python benchmarks/bench_wheelset.py``.
 """
 
 from __future__ import annotations
 
+import json
 import os
+import subprocess
+import sys
 import tempfile
+import textwrap
 
 from _timing import clock
 
@@ -70,7 +75,38 @@ def chain(ws_kwargs: dict) -> None:
         clock("whole chain, from the cache", run)
 
 
+COLD_BUILD = """
+import json, time
+from threadpoolctl import threadpool_limits
+from wheelrail import paper
+from wheelrail.wheelset import FlexibleWheelset
+grid = paper.frequency_grid()
+speed = paper.kmh_to_ms(400.0)
+with threadpool_limits(limits={threads}, user_api="blas"):
+    t, c = time.perf_counter(), time.process_time()
+    ws = FlexibleWheelset.paper()
+    ws.receptance(grid, speed=speed), ws.receptance(grid, speed=speed, load="axle")
+    print(json.dumps(dict(wall=time.perf_counter() - t, cpu=time.process_time() - c)))
+"""
+
+
+def blas_threads() -> None:
+    """The cold build (empty cache, fresh process) with one and with two BLAS threads."""
+    times = {}
+    for threads in (1, 2):
+        with tempfile.TemporaryDirectory() as folder:
+            done = subprocess.run([sys.executable, "-c", textwrap.dedent(COLD_BUILD).format(
+                threads=threads)], env=dict(os.environ, WHEELRAIL_CACHE_DIR=folder), check=True,
+                capture_output=True, text=True)
+        times[threads] = json.loads(done.stdout.strip().splitlines()[-1])
+        print(f"cold build, {threads} BLAS thread{'s' * (threads > 1)}: wall "
+              f"{times[threads]['wall']:.2f} s, CPU {times[threads]['cpu']:.2f} s")
+    faster = min(times, key=lambda n: times[n]["wall"])
+    print(f"faster (wall): {faster} BLAS thread{'s' * (faster > 1)}")
+
+
 if __name__ == "__main__":
     print(f"flexible wheelset, {os.cpu_count()} cores")
     staged(FlexibleWheelset.paper())
     chain({})
+    blas_threads()

@@ -36,8 +36,10 @@ Second route (:func:`moving_point_impulse_response`): an impulse has no duration
 from __future__ import annotations
 
 import math
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
+import numba
 import numpy as np
 
 from .. import cache
@@ -292,9 +294,10 @@ def _step_spectrum(step: float, freq: np.ndarray) -> np.ndarray:
 
 
 def _spectrum(track, speed, offsets, f_max, df, harmonics, quad, step, at_load):
-    """``Q_j(x', k*df)`` for ``0 <= k*df <= f_max``, the integrand evaluations it took, and the
-    frequency step at which the quadrature was actually done.
+    """Compute ``Q_j(x', k*df)`` for ``0 <= k*df <= f_max``.
 
+    Returns the table, the integrand evaluations it took and the frequency step at which the
+    quadrature was actually done.
     ``G^R`` decays (through the pad damping) long before the ``1/(2*df)`` a fine ``df`` holds, so
     the spectrum is oversampled.  Quadrature is done on the coarsest grid ``df*2^k`` whose time
     functions have decayed to ``_WRAP_LEVEL`` of their peak before they wrap around (measured, one
@@ -360,9 +363,11 @@ def _spectrum(track, speed, offsets, f_max, df, harmonics, quad, step, at_load):
 
 
 def _transform_to_time(q: np.ndarray) -> np.ndarray:
-    """``sum_k Q_k exp(2*pi*i*k*m/n)`` over one period, ``n = 2*(n_freq - 1)`` samples, from
-    ``Q_j(k*df)``, ``k >= 0`` and the reality condition (the sample at ``+-f_max`` is taken as 0:
-    callers window the spectrum to 0 there)."""
+    """Sum ``Q_k exp(2*pi*i*k*m/n)`` over one period of ``n = 2*(n_freq - 1)`` samples.
+
+    The spectrum is ``Q_j(k*df)``, ``k >= 0``, completed by the reality condition (the sample at
+    ``+-f_max`` is taken as 0: callers window the spectrum to 0 there).
+    """
     n_pos = q.shape[0] - 1
     spec = np.zeros((2 * n_pos,) + q.shape[1:], dtype=complex)
     spec[:n_pos] = q[:n_pos]
@@ -371,9 +376,11 @@ def _transform_to_time(q: np.ndarray) -> np.ndarray:
 
 
 def _wrap_around(q: np.ndarray, df: float, f_max: float):
-    """How far the time functions of ``Q_j`` on a grid of step ``df`` are from having decayed
-    before they wrap around: the smallest (over where to cut the period) envelope level, relative
-    to its peak, and the sample at which to cut."""
+    """Measure how far the time functions of ``Q_j`` on a grid of step ``df`` are from decayed.
+
+    Returns the smallest envelope level (over where to cut the period) before they wrap around,
+    relative to its peak, and the sample at which to cut.
+    """
     window = _roll_off(np.arange(q.shape[0]) * df, f_max, _EDGE_BAND / f_max)
     g = _transform_to_time(q * window[:, None, None])
     n = len(g)
@@ -387,10 +394,12 @@ def _wrap_around(q: np.ndarray, df: float, f_max: float):
 
 
 def _decayed_step(track, speed, offsets, f_max, df, harmonics, quad, q, step, at_load):
-    """The first of ``df/2, df/4, ...`` on which the response (``q``, step split off, on the
-    grid ``df``) has decayed below ``_LEAKAGE_BOUND/10`` before it wraps around, found by
-    computing the missing frequencies (at most ``_MOST_PROBED`` of them in all); ``None`` if
-    none within that budget does."""
+    """Find the first of ``df/2, df/4, ...`` on which the response has decayed.
+
+    The response (``q``, step split off, on the grid ``df``) must fall below
+    ``_LEAKAGE_BOUND/10`` before it wraps around; the missing frequencies are computed (at most
+    ``_MOST_PROBED`` of them in all).  ``None`` if no step within that budget does.
+    """
     while len(q) <= _MOST_PROBED:
         df /= 2.0
         freq = (2 * np.arange(len(q) - 1) + 1) * df
@@ -406,46 +415,64 @@ def _decayed_step(track, speed, offsets, f_max, df, harmonics, quad, q, step, at
 
 
 def _time_table(q, f_max, df, taper, oversample, spacing, step, at_load, j0):
-    """The stored ``g_j(x', tau >= 0)`` and the non-causal leakage per offset, transformed one
-    harmonic at a time into a preallocated table."""
+    """Transform ``Q_j`` to the stored table ``g_j(x', tau >= 0)``.
+
+    Returns the table and the non-causal leakage per offset.  The offsets are transformed in
+    parallel threads (the FFTs release the GIL), each one harmonic at a time into the
+    preallocated table.
+    """
     n_pos = q.shape[0] - 1
     n_fft = 2 * n_pos * oversample
-    keep = n_fft // 2
     n_h, n_x = q.shape[1:]
+    g = np.empty((n_h, n_x, n_fft // 2), dtype=complex)
+    window = _roll_off(np.arange(n_pos + 1) * df, f_max, taper)
+
+    def transform(ix):
+        return _transform_offset(q[:, :, ix], g[:, ix], window, df, n_fft, spacing,
+                                 step if ix in at_load else None, j0)
+
+    n_threads = max(1, min(numba.get_num_threads(), n_x))
+    with ThreadPoolExecutor(n_threads) as pool:
+        noncausal = np.array(list(pool.map(transform, range(n_x))))
+    return g, noncausal
+
+
+def _transform_offset(q, g, window, df, n_fft, spacing, step, j0):
+    """Fill ``g (n_h, n_fft/2)`` with the ``g_j(tau >= 0)`` of one offset's ``q (n_freq, n_h)``.
+
+    Returns the non-causal leakage ``max|G^R(tau < 0)| / max|G^R(tau >= 0)|`` over load
+    positions across the bay.  ``step`` is the shear-wave step to split off ``Q_0`` (``None``
+    away from the load point).
+    """
+    n_pos = q.shape[0] - 1
+    n_h, keep = g.shape
     freq = np.arange(n_pos + 1) * df
-    window = _roll_off(freq, f_max, taper)
     js = np.arange(n_h) - j0
     p = np.linspace(0.0, spacing, 8, endpoint=False)
     phases = np.exp(-2j * np.pi * np.outer(p, js) / spacing)
-    g = np.empty((n_h, n_x, keep), dtype=complex)
-    before = np.zeros((len(p), n_x, n_fft - keep))
-    spec = np.empty(n_fft, dtype=complex)
-    tau = np.arange(keep) / (2.0 * f_max * oversample)
-    for ix in range(n_x):
+    before = np.zeros((len(p), n_fft - keep))
+    spec = np.zeros(n_fft, dtype=complex)
+    for jj in range(n_h):
+        spec[: n_pos + 1] = q[:, jj] * window
+        spec[n_fft - n_pos:] = np.conj(q[1:, n_h - 1 - jj] * window[1:])[::-1]
         # The coincident-point response jumps at tau = 0+ by the shear-wave step (a 1/(i*Omega)
         # tail of Q_0, whatever the speed): transform Q_0 minus the spectrum of a decaying step
         # and add that step back exactly, so the truncated spectrum leaves no Gibbs ripple of the
         # jump before tau = 0.
-        split_step = ix in at_load
-        for jj in range(n_h):
-            spec[:] = 0.0
-            spec[: n_pos + 1] = q[:, jj, ix] * window
-            spec[n_fft - n_pos:] = np.conj(q[1:, n_h - 1 - jj, ix] * window[1:])[::-1]
-            if split_step and jj == j0:
-                smooth = _step_spectrum(step, freq) * window
-                spec[: n_pos + 1] -= smooth
-                spec[n_fft - n_pos:] -= np.conj(smooth[1:])[::-1]
-            col = np.fft.ifft(spec) * (n_fft * df)
-            g[jj, ix] = col[:keep]
-            if split_step and jj == j0:
-                g[jj, ix] += step * np.exp(-tau / _STEP_DECAY)
-            before[:, ix] += np.real(phases[:, jj, None] * col[None, keep:])
+        if step is not None and jj == j0:
+            smooth = _step_spectrum(step, freq) * window
+            spec[: n_pos + 1] -= smooth
+            spec[n_fft - n_pos:] -= np.conj(smooth[1:])[::-1]
+        col = np.fft.ifft(spec) * (n_fft * df)
+        g[jj] = col[:keep]
+        if step is not None and jj == j0:
+            g[jj] += step * np.exp(-np.arange(keep) / (n_fft * df) / _STEP_DECAY)
+        # real part of phase * col at tau < 0, without forming the complex product
+        before += np.outer(phases[:, jj].real, col[keep:].real)
+        before -= np.outer(phases[:, jj].imag, col[keep:].imag)
     # The truncated spectrum leaks a little response to tau < 0 (Gibbs at the wave fronts):
-    # measure it over load positions across the bay, relative to the causal peak.
-    after = np.zeros(n_x)
-    for ix in range(n_x):
-        after[ix] = np.abs(np.real(phases @ g[:, ix, :])).max()
-    return g, np.abs(before).max(axis=(0, 2)) / after
+    # measured over load positions across the bay, relative to the causal peak.
+    return np.abs(before).max() / np.abs(np.real(phases @ g)).max()
 
 
 def _roll_off(freq: np.ndarray, f_max: float, taper: float) -> np.ndarray:

@@ -43,11 +43,11 @@ def regular_omega(w):
 
 @numba.njit(cache=True, inline="always")
 def _phi(u, pole, inv_u, e_eps, eps):
-    """``1/(1 - exp(-u)) - exp(u*eps)/u`` given ``pole = 1/(1 - exp(-u))``, ``inv_u = 1/u`` (both
-    shared by every ``eps``; zero for small ``u``, see :func:`_pole_parts`) and
-    ``e_eps = exp(u*eps)``.
+    """Evaluate ``1/(1 - exp(-u)) - exp(u*eps)/u``.
 
-    Regular at ``u = 0`` (the two poles cancel); a Taylor series there keeps every digit.
+    Given ``pole = 1/(1 - exp(-u))``, ``inv_u = 1/u`` (both shared by every ``eps``; zero for
+    small ``u``, see :func:`_pole_parts`) and ``e_eps = exp(u*eps)``.  Regular at ``u = 0`` (the
+    two poles cancel); a Taylor series there keeps every digit.
     """
     if inv_u != 0j:
         return pole - e_eps * inv_u
@@ -58,15 +58,20 @@ def _phi(u, pole, inv_u, e_eps, eps):
 
 @numba.njit(cache=True, inline="always")
 def reciprocal(z):
-    """``1/z`` with one real division (the magnitudes met here are far from over- or underflow,
-    so the scaling of a general complex division is not needed)."""
+    """Return ``1/z`` with one real division.
+
+    The magnitudes met here are far from over- or underflow, so the scaling of a general complex
+    division is not needed.
+    """
     return z.conjugate() * (1.0 / (z.real * z.real + z.imag * z.imag))
 
 
 @numba.njit(cache=True, inline="always")
 def _exp_pair(k, x):
-    """``(exp(-i*k*x), exp(i*k*x))`` for complex ``k`` and real ``x``: one real exponential and
-    one phase serve both."""
+    """Return ``(exp(-i*k*x), exp(i*k*x))`` for complex ``k`` and real ``x``.
+
+    One real exponential and one phase serve both.
+    """
     phase = complex(math.cos(k.real * x), -math.sin(k.real * x))
     grow = math.exp(k.imag * x)
     return phase * grow, phase.conjugate() * (1.0 / grow)
@@ -74,8 +79,10 @@ def _exp_pair(k, x):
 
 @numba.njit(cache=True, inline="always")
 def _pole_parts(u, e_minus):
-    """``(1/(1 - exp(-u)), 1/u)`` for :func:`_phi` from ``e_minus = exp(-u)``, or zeros for
-    ``|u| <= 0.05``, where :func:`_phi` uses its series."""
+    """Return ``(1/(1 - exp(-u)), 1/u)`` for :func:`_phi` from ``e_minus = exp(-u)``.
+
+    Zeros for ``|u| <= 0.05``, where :func:`_phi` uses its series.
+    """
     if u.real * u.real + u.imag * u.imag > 0.05**2:
         return reciprocal(1.0 - e_minus), reciprocal(u)
     return 0j, 0j

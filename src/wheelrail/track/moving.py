@@ -1,4 +1,4 @@
-"""Moving harmonic load: the harmonics ``Q_j(x', Omega)`` of the receptance (paper Section 2.1).
+"""Moving harmonic load: the harmonics ``Q_j(x', Omega)`` of the receptance ``Q`` of paper Eq. (1).
 
 For a unit load ``exp(i*Omega*t)`` moving at speed ``c`` the rail displacement at the moving
 point ``s + x'`` (``s = x0 + c*t``) is ``Q(x', s, Omega) exp(i*Omega*t)`` with
@@ -20,8 +20,10 @@ finite on the real axis.  Its ``1/kappa^2`` tail ``1/((kGA - rhoA*c^2)*kappa^2)`
 decays like ``kappa^-3`` and is integrated by Gauss-Kronrod panels: fine panels over the
 wavenumbers every harmonic needs, geometrically growing ones beyond, then global bisection of the
 worst panel (the near-real poles of the supported track's denominator) until the error estimates
-add up to the tolerance.  Frequencies are shared between threads in interleaved order (the work
-per frequency grows with it).  Verified for load frequencies up to ``F_VERIFIED_HZ`` = 20 kHz.
+add up to the tolerance.  Each panel's nodes are contracted with the weights once, in real
+arithmetic, and offsets ``+-x'`` share one set of sums.  Frequencies are shared between threads
+in interleaved order (the work per frequency grows with it).  Verified for load frequencies up
+to ``F_VERIFIED_HZ`` = 20 kHz.
 """
 
 from __future__ import annotations
@@ -66,6 +68,7 @@ class Quadrature:
     max_bisections: int = 4000
 
     def __post_init__(self):
+        """Refuse settings that cannot work, naming the field."""
         for name in ("rtol", "panel_width", "cutoff"):
             positive(f"Quadrature.{name}", getattr(self, name))
         non_negative("Quadrature.core_margin", self.core_margin)
@@ -76,7 +79,7 @@ class Quadrature:
         whole_number("Quadrature.max_bisections", self.max_bisections, 0, _MOST_PANELS)
 
     def initial_panels(self, spacing: float, harmonics: int) -> tuple[np.ndarray, float]:
-        """Initial panel edges on ``kappa >= 0`` (mirrored for ``kappa < 0``), and the core."""
+        """Return the initial panel edges on ``kappa >= 0`` (mirrored below 0) and the core."""
         period = 2.0 * math.pi / spacing
         if self.panel_width > period:
             raise ValueError(
@@ -255,9 +258,11 @@ _GAUSS[[1, 3, 5, 7, 9, 11, 13]] = np.concatenate([_WG[:-1], _WG[::-1]])
 # inf/NaN are left out so that such values still propagate and are seen.
 @numba.njit(cache=True, nogil=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def _integrand(Om, kap, shift, e, params, cos_e, sin_e, j0, re, im):
-    """The integrand of every ``Q_j`` at (Omega, kappa) into ``re[j] + i*im[j]``, without the factor
-    ``exp(i*kappa*x')`` (applied per offset by the caller) nor ``exp(-2*pi*i*j*x'/L)`` of
-    ``exp(i*beta*x')`` (independent of ``kappa``: applied to the sums once).
+    """Write the integrand of every ``Q_j`` at (Omega, kappa) into ``re[j] + i*im[j]``.
+
+    Without the factor ``exp(i*kappa*x')`` (applied per offset by the caller) nor
+    ``exp(-2*pi*i*j*x'/L)`` of ``exp(i*beta*x')`` (independent of ``kappa``: applied to the sums
+    once).
 
     Written so that no two large numbers are subtracted at the free-beam poles: with
     ``A = A' + H(kappa) v v^H / L`` (``A'`` the lattice sum without its ``m = 0`` term, in closed
