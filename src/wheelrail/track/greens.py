@@ -451,6 +451,7 @@ def _transform_offset(q, g, window, df, n_fft, spacing, step, j0):
     p = np.linspace(0.0, spacing, 8, endpoint=False)
     phases = np.exp(-2j * np.pi * np.outer(p, js) / spacing)
     before = np.zeros((len(p), n_fft - keep))
+    term = np.empty_like(before)
     spec = np.zeros(n_fft, dtype=complex)
     for jj in range(n_h):
         spec[: n_pos + 1] = q[:, jj] * window
@@ -468,11 +469,15 @@ def _transform_offset(q, g, window, df, n_fft, spacing, step, j0):
         if step is not None and jj == j0:
             g[jj] += step * np.exp(-np.arange(keep) / (n_fft * df) / _STEP_DECAY)
         # real part of phase * col at tau < 0, without forming the complex product
-        before += np.outer(phases[:, jj].real, col[keep:].real)
-        before -= np.outer(phases[:, jj].imag, col[keep:].imag)
+        before += np.multiply.outer(phases[:, jj].real, col[keep:].real, out=term)
+        before -= np.multiply.outer(phases[:, jj].imag, col[keep:].imag, out=term)
     # The truncated spectrum leaks a little response to tau < 0 (Gibbs at the wave fronts):
-    # measured over load positions across the bay, relative to the causal peak.
-    return np.abs(before).max() / np.abs(np.real(phases @ g)).max()
+    # measured over load positions across the bay, relative to the causal peak (in blocks of
+    # delays, so that no full-length complex product is formed).
+    block = 4096
+    after = max(np.abs(np.real(phases @ g[:, start:start + block])).max()
+                for start in range(0, keep, block))
+    return np.abs(before).max() / after
 
 
 def _roll_off(freq: np.ndarray, f_max: float, taper: float) -> np.ndarray:

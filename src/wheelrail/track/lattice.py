@@ -70,10 +70,16 @@ def reciprocal(z):
 def _exp_pair(k, x):
     """Return ``(exp(-i*k*x), exp(i*k*x))`` for complex ``k`` and real ``x``.
 
-    One real exponential and one phase serve both.
+    One real exponential and one phase serve both, and the free beam's wavenumbers are real
+    (a travelling wave: no exponential) or imaginary (a decaying one: no phase).
     """
-    phase = complex(math.cos(k.real * x), -math.sin(k.real * x))
+    if k.imag == 0.0:
+        phase = complex(math.cos(k.real * x), -math.sin(k.real * x))
+        return phase, phase.conjugate()
     grow = math.exp(k.imag * x)
+    if k.real == 0.0:
+        return complex(grow, 0.0), complex(1.0 / grow, 0.0)
+    phase = complex(math.cos(k.real * x), -math.sin(k.real * x))
     return phase * grow, phase.conjugate() * (1.0 / grow)
 
 

@@ -331,7 +331,7 @@ def _panel(Om, a, b, shift, distances, sides, e, params, cos_e, sin_e, j0, value
     im = values[15:]
     for i in range(15):
         _integrand(Om, mid + half * _NODES[i], shift, e, params, cos_e, sin_e, j0, re[i], im[i])
-    err = 0.0
+    err_sq = 0.0
     for ir in range(len(distances)):
         sums[:, :] = 0.0  # A, B, C, D of the Kronrod rule, then of the Gauss rule
         for i in range(15):
@@ -351,8 +351,8 @@ def _panel(Om, a, b, shift, distances, sides, e, params, cos_e, sin_e, j0, value
                 gr = sums[4, jj] - sign * sums[5, jj]
                 gi = sums[7, jj] + sign * sums[6, jj]
                 kron[jj, ix] = complex(kr, ki)
-                err = max(err, math.hypot(kr - gr, ki - gi))
-    return err
+                err_sq = max(err_sq, (kr - gr) ** 2 + (ki - gi) ** 2)
+    return math.sqrt(err_sq)
 
 
 @numba.njit(cache=True, nogil=True, fastmath={"nsz", "arcp", "contract", "reassoc"})
