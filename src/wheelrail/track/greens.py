@@ -36,10 +36,8 @@ Second route (:func:`moving_point_impulse_response`): an impulse has no duration
 from __future__ import annotations
 
 import math
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
-import numba
 import numpy as np
 
 from .. import cache
@@ -417,9 +415,9 @@ def _decayed_step(track, speed, offsets, f_max, df, harmonics, quad, q, step, at
 def _time_table(q, f_max, df, taper, oversample, spacing, step, at_load, j0):
     """Transform ``Q_j`` to the stored table ``g_j(x', tau >= 0)``.
 
-    Returns the table and the non-causal leakage per offset.  The offsets are transformed in
-    parallel threads (the FFTs release the GIL), each one harmonic at a time into the
-    preallocated table.
+    Returns the table and the non-causal leakage per offset.  Each offset is transformed one
+    harmonic at a time into the preallocated table (a second thread gained nothing measurable on
+    a busy 2-core machine and added 10 MB to the peak).
     """
     n_pos = q.shape[0] - 1
     n_fft = 2 * n_pos * oversample
@@ -427,13 +425,9 @@ def _time_table(q, f_max, df, taper, oversample, spacing, step, at_load, j0):
     g = np.empty((n_h, n_x, n_fft // 2), dtype=complex)
     window = _roll_off(np.arange(n_pos + 1) * df, f_max, taper)
 
-    def transform(ix):
-        return _transform_offset(q[:, :, ix], g[:, ix], window, df, n_fft, spacing,
-                                 step if ix in at_load else None, j0)
-
-    n_threads = max(1, min(numba.get_num_threads(), n_x))
-    with ThreadPoolExecutor(n_threads) as pool:
-        noncausal = np.array(list(pool.map(transform, range(n_x))))
+    noncausal = np.array([_transform_offset(q[:, :, ix], g[:, ix], window, df, n_fft, spacing,
+                                            step if ix in at_load else None, j0)
+                          for ix in range(n_x)])
     return g, noncausal
 
 
