@@ -5,8 +5,8 @@ ballasted track's G^R (sleepers on ballast) against the slab track's.
 Run: ``python benchmarks/bench_track.py [--quick]``.  Every cold figure is measured in a fresh
 process with an empty cache (and, for the compile time, an empty Numba cache); wall and CPU time
 are both printed, since a busy machine stretches the first but not the second.  The peak memory
-is the resident maximum of the process that built G^R, printed with what ``import wheelrail`` and
-the compiled kernels take before the build starts.
+is the resident high-water mark (Linux ``VmHWM``) of the process that built G^R, printed with what
+``import wheelrail`` and the compiled kernels take before the build starts.
 """
 
 from __future__ import annotations
@@ -64,9 +64,11 @@ print(json.dumps(out))
 """
 
 BUILD = """
-import json, resource, time
+import json, time
 def peak_mb():
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    # VmHWM, not getrusage's ru_maxrss: Linux carries the latter over from the parent at fork
+    with open("/proc/self/status") as status:
+        return next(int(line.split()[1]) for line in status if line.startswith("VmHWM")) / 1024
 import wheelrail as wr
 imported_mb = peak_mb()
 from wheelrail.track.moving import moving_harmonics
