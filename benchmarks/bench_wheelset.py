@@ -5,7 +5,8 @@ prestress solve and stress stiffening); modal reduction per order; poles at 400 
 receptances ``Q^W`` and ``Q^O`` on the paper's grid (0.5 Hz from 10 to 2000 Hz, 1 Hz from 2000
 to 4000 Hz). Then the whole chain through :class:`FlexibleWheelset` from a cold cache and again
 from the on-disk cache, and the cold build in a fresh process with one and with two BLAS threads
-(``threadpoolctl.threadpool_limits``; the sparse factorisations and ARPACK call BLAS).
+(``wheelset.flexible.BUILD_BLAS_THREADS``, applied with ``threadpoolctl``; the sparse
+factorisations and ARPACK call BLAS).
 
 Run: ``python benchmarks/bench_wheelset.py``.
 """
@@ -22,7 +23,7 @@ import textwrap
 from _timing import clock
 
 from wheelrail import paper
-from wheelrail.wheelset import FlexibleWheelset, WheelsetGeometry
+from wheelrail.wheelset import FlexibleWheelset, WheelsetGeometry, flexible
 from wheelrail.wheelset.fe import AxisymmetricFE
 from wheelrail.wheelset.mesh import mesh_wheelset
 from wheelrail.wheelset.rotating import order_poles, receptance_from_poles, reduce_order
@@ -77,16 +78,15 @@ def chain(ws_kwargs: dict) -> None:
 
 COLD_BUILD = """
 import json, time
-from threadpoolctl import threadpool_limits
 from wheelrail import paper
-from wheelrail.wheelset import FlexibleWheelset
+from wheelrail.wheelset import FlexibleWheelset, flexible
+flexible.BUILD_BLAS_THREADS = {threads}
 grid = paper.frequency_grid()
 speed = paper.kmh_to_ms(400.0)
-with threadpool_limits(limits={threads}, user_api="blas"):
-    t, c = time.perf_counter(), time.process_time()
-    ws = FlexibleWheelset.paper()
-    ws.receptance(grid, speed=speed), ws.receptance(grid, speed=speed, load="axle")
-    print(json.dumps(dict(wall=time.perf_counter() - t, cpu=time.process_time() - c)))
+t, c = time.perf_counter(), time.process_time()
+ws = FlexibleWheelset.paper()
+ws.receptance(grid, speed=speed), ws.receptance(grid, speed=speed, load="axle")
+print(json.dumps(dict(wall=time.perf_counter() - t, cpu=time.process_time() - c)))
 """
 
 
@@ -102,7 +102,8 @@ def blas_threads() -> None:
         print(f"cold build, {threads} BLAS thread{'s' * (threads > 1)}: wall "
               f"{times[threads]['wall']:.2f} s, CPU {times[threads]['cpu']:.2f} s")
     faster = min(times, key=lambda n: times[n]["wall"])
-    print(f"faster (wall): {faster} BLAS thread{'s' * (faster > 1)}")
+    print(f"faster (wall): {faster} BLAS thread{'s' * (faster > 1)}; the library builds with "
+          f"wheelset.flexible.BUILD_BLAS_THREADS = {flexible.BUILD_BLAS_THREADS}")
 
 
 if __name__ == "__main__":

@@ -27,6 +27,7 @@ from functools import cached_property
 from typing import ClassVar
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from .. import _validate as v
 from .._toml import table_fields
@@ -38,6 +39,11 @@ from .geometry import WheelsetGeometry, polygon_moment
 from .mesh import Mesh, mesh_wheelset
 from .modal import ModeTable, residual_compliance, rigid_receptance
 from .rotating import PoleSet, ReducedOrder, order_poles, receptance_from_poles, reduce_order
+
+#: BLAS threads for the FE build.  Its sparse factorisations and ARPACK iterations work on
+#: matrices too small for a second thread to pay: one built the paper wheelset 2.3x faster than
+#: two on 2 cores (``python benchmarks/bench_wheelset.py`` measures both).
+BUILD_BLAS_THREADS = 1
 
 #: bump when the cached model changes meaning
 _SCHEMA = 2
@@ -267,8 +273,9 @@ class FlexibleWheelset(Wheelset):
 
     def _build(self) -> BuiltModel:
         mesh = mesh_wheelset(self.geometry, self.mesh_size)
-        fe = AxisymmetricFE(mesh, self.young, self.poisson, self.density)
-        orders = tuple(reduce_order(fe, m, self.f_cut_hz) for m in range(self.orders + 1))
+        with threadpool_limits(limits=BUILD_BLAS_THREADS, user_api="blas"):
+            fe = AxisymmetricFE(mesh, self.young, self.poisson, self.density)
+            orders = tuple(reduce_order(fe, m, self.f_cut_hz) for m in range(self.orders + 1))
         return BuiltModel(mesh=mesh, orders=orders)
 
     @property
