@@ -20,22 +20,32 @@ Under a spring pair ``d`` apart the sleeper also pitches.  It is given the rotat
 and the ballast the rotational stiffness and damping ``(k_b, c_b)*d^2/4`` of a bed under the pad.
 Heave and pitch then act on the two springs alike, and each spring meets the series formula
 above with half of ``s_p``, ``k_b``, ``c_b`` and ``m_s``: the 2x2 support matrix is diagonal.
+
+A measured pad (:meth:`Pad.measured`) replaces ``s_p`` by a table of its complex dynamic
+stiffness ``k'(f) (1 + i eta(f))`` against frequency (:class:`PadTable`).  Storage stiffness
+``k'`` and loss factor ``eta`` are interpolated linearly in ``log f`` at ``f = |omega|/(2 pi)``
+and held at their end values outside the table; ``s_p(-omega) = conj s_p(omega)`` (the loss
+takes the sign of ``omega``, as a loss factor does), and ``s_p(0)`` is the real ``k'`` of the
+lowest frequency.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field, fields
+from typing import cast
 
 import numba
 import numpy as np
 
 from .. import paper
 from .._toml import TomlForm, table_fields
-from .._validate import choice, integer, non_negative, positive
+from .._validate import choice, finite_array, integer, non_negative, positive
 
-_RAIL = paper.TABLE_1["rail"]
-_PAD = paper.TABLE_1["pad"]
+# Table 1 holds tables and a number; these are its tables of numbers.
+_RAIL = cast(Mapping[str, float], paper.TABLE_1["rail"])
+_PAD = cast(Mapping[str, float], paper.TABLE_1["pad"])
 # Section properties of the named rails (see Rail.named): area m^2, vertical second moment m^4.
 _RAIL_SECTIONS = {
     "60E1": {"area": 76.70e-4, "inertia": 3038.3e-8},
@@ -66,6 +76,7 @@ class Rail:
     shear_coefficient: float = _RAIL["shear_coefficient"]
 
     def __post_init__(self):
+        """Check every field and store it as a float."""
         for name, unit in [
             ("density", "kg/m^3"),
             ("young", "Pa"),
@@ -78,7 +89,7 @@ class Rail:
 
     @classmethod
     def named(cls, name: str) -> Rail:
-        """A standard rail section by name: ``"60E1"``, ``"UIC54"`` or ``"CHN60"``.
+        """Return a standard rail section by name: ``"60E1"``, ``"UIC54"`` or ``"CHN60"``.
 
         Section properties (area, second moment of area for vertical bending) from the
         standards; steel properties (density, moduli) and the shear coefficient 0.4 as in the
@@ -91,7 +102,19 @@ class Rail:
         * ``"CHN60"`` (the Chinese 60 kg/m rail, GB/T 2585): the values of the paper's
           Table 1, A = 76.9 cm^2, I = 3055 cm^4.
 
-        Raises ``ValueError`` naming the known sections for any other name.
+        Parameters
+        ----------
+        name : str
+            ``"60E1"``, ``"UIC54"`` or ``"CHN60"``.
+
+        Returns
+        -------
+        Rail
+
+        Raises
+        ------
+        ValueError
+            Naming the known sections, for any other name.
         """
         section = _RAIL_SECTIONS[choice("Rail.named name", name, _RAIL_SECTIONS)]
         return cls(**{**_RAIL, **section})
@@ -123,22 +146,128 @@ class Rail:
 
 
 @dataclass(frozen=True)
+class PadTable:
+    """The measured complex dynamic stiffness of a whole rail pad against frequency.
+
+    The pad's stiffness at the frequency ``f`` is ``k'(f) (1 + i eta(f))`` (for ``f > 0``),
+    interpolated between the rows linearly in ``log f`` and held at the first (last) row below
+    (above) the table: see :meth:`Pad.measured`.
+
+    Parameters
+    ----------
+    frequency_hz : sequence of float
+        Frequencies of the measurement, Hz: at least two, all ``> 0``, strictly increasing.
+    storage_stiffness : sequence of float
+        Storage stiffness ``k'`` (the real part of the complex stiffness) of the whole pad, all
+        its springs together, at each frequency, N/m (``> 0``).
+    loss_factor : sequence of float
+        Loss factor ``eta = k''/k'`` at each frequency, dimensionless (``> 0``: the table is the
+        pad's only damping, and some damping is what selects the outgoing waves of the track).
+
+    Raises
+    ------
+    ValueError
+        Naming the column, for a value that is not a finite number, a column of another length
+        than ``frequency_hz``, fewer than two rows, a frequency that is not positive or not
+        above the one before it, or a storage stiffness or loss factor that is not positive.
+    """
+
+    frequency_hz: tuple[float, ...]
+    storage_stiffness: tuple[float, ...]
+    loss_factor: tuple[float, ...]
+
+    def __post_init__(self):
+        """Check the columns and store them as tuples of floats."""
+        columns = {}
+        for name, unit in (("frequency_hz", "Hz"), ("storage_stiffness", "N/m"),
+                           ("loss_factor", "")):
+            where = f"PadTable.{name}"
+            values = finite_array(where, getattr(self, name), unit)
+            if values.ndim != 1:
+                raise ValueError(f"{where} must be a flat list of numbers, got shape "
+                                 f"{values.shape}")
+            columns[name] = values
+            object.__setattr__(self, name, tuple(values.tolist()))
+        f = columns["frequency_hz"]
+        if f.size < 2:
+            raise ValueError(f"PadTable.frequency_hz must hold at least two frequencies (got "
+                             f"{f.size}): the table is interpolated between them")
+        for name in ("storage_stiffness", "loss_factor"):
+            if columns[name].size != f.size:
+                raise ValueError(f"PadTable.{name} has {columns[name].size} values but "
+                                 f"PadTable.frequency_hz has {f.size}: give one per frequency")
+        if f[0] <= 0.0:
+            raise ValueError(f"PadTable.frequency_hz must be > 0 Hz, got {f[0]:g}: the table is "
+                             "interpolated in log-frequency, and its first row holds down to "
+                             "0 Hz")
+        steps = np.flatnonzero(np.diff(f) <= 0.0)
+        if steps.size:
+            i = int(steps[0])
+            kind = "repeated" if f[i + 1] == f[i] else "not increasing"
+            raise ValueError(f"PadTable.frequency_hz must be strictly increasing: {f[i + 1]:g} Hz "
+                             f"after {f[i]:g} Hz is {kind} (sort the rows, one per frequency)")
+        for name, why in (("storage_stiffness", "a pad pushes back"),
+                          ("loss_factor", "a negative one would make the pad give energy; a "
+                           "zero one leaves the track's waves undamped")):
+            bad = np.flatnonzero(columns[name] <= 0.0)
+            if bad.size:
+                i = int(bad[0])
+                raise ValueError(f"PadTable.{name} must be > 0 at every frequency ({why}), got "
+                                 f"{columns[name][i]:g} at {f[i]:g} Hz")
+
+    def interpolation_constants(self, springs: int) -> list[float]:
+        """Return the table as :func:`support_stiffness_of` reads it, per one of ``springs``.
+
+        Parameters
+        ----------
+        springs : int
+            How many springs share the pad's stiffness.
+
+        Returns
+        -------
+        list of float
+            ``[n, log(omega_1..n), k'_1..n/springs, eta_1..n]`` with ``omega_i = 2 pi f_i``.
+        """
+        omega = 2.0 * np.pi * np.asarray(self.frequency_hz)
+        storage = np.asarray(self.storage_stiffness) / springs
+        return [float(omega.size), *np.log(omega), *storage, *self.loss_factor]
+
+
+@dataclass(frozen=True)
 class Pad:
     """A rail pad (fastener) as ``springs`` spring-dashpots sharing stiffness and damping.
 
     Parameters
     ----------
-    stiffness : total vertical stiffness k_p, N/m
-    damping : total viscous damping c_p, N s/m (>= 0, and > 0 unless ``loss_factor`` is: some
-        damping is needed; use a small value for a nearly undamped pad)
-    length : longitudinal length b_s of the pad, m
-    springs : 2 (default) for a spring pair, 1 for a single point spring at the sleeper
-    separation : distance between the two springs, m; ``None`` (default): ``length/sqrt(3)``.
-        Only a separation given explicitly is written to TOML, so that editing the length in a
-        saved file moves the springs with it.
-    loss_factor : hysteretic loss factor eta_p (dimensionless, >= 0, default 0): the stiffness
-        becomes ``k_p*(1 + i*eta_p*sgn(omega))`` at the fixed-frame frequency omega, on top of
-        any viscous ``damping``.  Written to TOML only when non-zero.
+    stiffness : float
+        Total vertical stiffness k_p, N/m.  For a measured pad (``table`` given), its static
+        stiffness: the table's first storage stiffness, which holds down to 0 Hz.
+    damping : float
+        Total viscous damping c_p, N s/m (>= 0, and > 0 unless ``loss_factor`` is: some damping
+        is needed; use a small value for a nearly undamped pad).  0 for a measured pad.
+    length : float
+        Longitudinal length b_s of the pad, m.
+    springs : int
+        2 (default) for a spring pair, 1 for a single point spring at the sleeper.
+    separation : float or None
+        Distance between the two springs, m; ``None`` (default): ``length/sqrt(3)``.  Only a
+        separation given explicitly is written to TOML, so that editing the length in a saved
+        file moves the springs with it.
+    loss_factor : float
+        Hysteretic loss factor eta_p (dimensionless, >= 0, default 0): the stiffness becomes
+        ``k_p*(1 + i*eta_p*sgn(omega))`` at the fixed-frame frequency omega, on top of any
+        viscous ``damping``.  Written to TOML only when non-zero.  0 for a measured pad.
+    table : PadTable or None
+        The measured dynamic stiffness of the whole pad against frequency, which then is the
+        pad's only stiffness and damping (build such a pad with :meth:`measured`); ``None``
+        (default): the constant ``stiffness`` with ``damping`` and ``loss_factor``.
+
+    Raises
+    ------
+    ValueError
+        Naming the field, for a value out of its range, and for a pad with a ``table`` whose
+        ``stiffness`` is not the table's first storage stiffness or whose ``damping`` or
+        ``loss_factor`` is not 0.
     """
 
     stiffness: float = _PAD["stiffness"]
@@ -147,18 +276,22 @@ class Pad:
     springs: int = 2
     separation: float | None = None
     loss_factor: float = 0.0
+    table: PadTable | None = None
     separation_given: bool = field(default=False, init=False, repr=False, compare=False)
 
     def __post_init__(self):
+        """Check the fields; fill in the default separation."""
         object.__setattr__(self, "stiffness", positive("Pad.stiffness", self.stiffness, "N/m"))
         loss = non_negative("Pad.loss_factor", self.loss_factor)
         object.__setattr__(self, "loss_factor", loss)
         # Some damping is needed: it is what selects the outgoing (decaying) Floquet waves.
-        if loss > 0.0:
+        if loss > 0.0 or self.table is not None:
             damping = non_negative("Pad.damping", self.damping, "N s/m")
         else:
             damping = positive("Pad.damping", self.damping, "N s/m (or give a Pad.loss_factor)")
         object.__setattr__(self, "damping", damping)
+        if self.table is not None:
+            self._check_measured()
         object.__setattr__(self, "length", positive("Pad.length", self.length, "m"))
         try:
             integer("Pad.springs", self.springs, 1, 2)
@@ -176,13 +309,106 @@ class Pad:
                 )
             object.__setattr__(self, "separation", sep)
 
+    def _check_measured(self) -> None:
+        """Refuse a second stiffness or a second source of damping beside the table."""
+        table = self.table
+        if not isinstance(table, PadTable):
+            raise ValueError(f"Pad.table must be a wheelrail PadTable or None, got "
+                             f"{type(table).__name__}")
+        static = table.storage_stiffness[0]
+        if self.stiffness != static:
+            raise ValueError(f"Pad.stiffness ({self.stiffness:g} N/m) of a measured pad must be "
+                             f"its table's first storage stiffness, {static!r} N/m (the static "
+                             "stiffness, held below the table); Pad.measured sets it")
+        for name in ("damping", "loss_factor"):
+            if getattr(self, name) != 0.0:
+                raise ValueError(f"Pad.{name} of a measured pad must be 0, got "
+                                 f"{getattr(self, name):g}: the table's loss factor is its "
+                                 "damping")
+
+    @classmethod
+    def measured(cls, frequency_hz, stiffness, *, loss_factor=None, length: float,
+                 springs: int = 2, separation: float | None = None) -> Pad:
+        """Build a pad whose stiffness is a measured complex dynamic stiffness table.
+
+        Between the measured frequencies the storage stiffness ``k'`` and the loss factor
+        ``eta`` are interpolated linearly in ``log f``: measurements are made at frequencies
+        spread evenly over decades (third octaves, say), and an elastomer's stiffness and loss
+        change smoothly over decades, so straight lines on that axis follow them; between two
+        positive rows both stay positive.  Outside the table both are held at the end rows'
+        values: below the lowest frequency down to 0 Hz, where the stiffness is the real
+        ``k'`` of the first row (the pad's :attr:`stiffness`); above the highest, where a
+        measurement says nothing and a constant extrapolates least.  At a negative frequency
+        the stiffness is the complex conjugate (the response to a real force is real).  A loss
+        factor held down to 0 Hz is the rate-independent damping of a loss factor: like
+        ``Pad.loss_factor``, not strictly causal (viscous damping would be).
+
+        Parameters
+        ----------
+        frequency_hz : sequence of float
+            Frequencies of the measurement, Hz: at least two, ``> 0``, strictly increasing.
+        stiffness : sequence of complex or float
+            The dynamic stiffness of the whole pad at each frequency, N/m: complex
+            ``k' + i k''`` (then ``loss_factor`` is ``None``), or the real storage stiffness
+            ``k'`` with ``loss_factor`` given.
+        loss_factor : sequence of float or None
+            ``eta = k''/k'`` at each frequency, if ``stiffness`` is the storage stiffness.
+        length : float
+            Longitudinal length of the pad, m.
+        springs : int
+            2 (default) for a spring pair, 1 for a single point spring.
+        separation : float or None
+            Distance between the two springs, m; ``None``: ``length/sqrt(3)``.
+
+        Returns
+        -------
+        Pad
+            With ``table`` holding the rows as :class:`PadTable` (``k'``, ``eta``), ``stiffness``
+            its static stiffness, ``damping`` and ``loss_factor`` 0.
+        """
+        values = np.asarray(stiffness)
+        if np.iscomplexobj(values):
+            if loss_factor is not None:
+                raise ValueError("Pad.measured loss_factor must be None when stiffness is "
+                                 "complex: the imaginary part already is the loss")
+            real = finite_array("Pad.measured stiffness (real part)", values.real, "N/m")
+            imag = finite_array("Pad.measured stiffness (imaginary part)", values.imag, "N/m")
+            with np.errstate(divide="ignore", invalid="ignore"):
+                loss = imag / real
+            storage = real
+        elif loss_factor is None:
+            raise ValueError("Pad.measured stiffness is real: give it complex (k' + i k'') or "
+                             "give the loss factors as loss_factor")
+        else:
+            storage, loss = values, loss_factor
+        table = PadTable(frequency_hz=_listed(frequency_hz), storage_stiffness=_listed(storage),
+                         loss_factor=_listed(loss))
+        return cls(stiffness=table.storage_stiffness[0], damping=0.0, length=length,
+                   springs=springs, separation=separation, table=table)
+
     @property
     def offsets(self) -> np.ndarray:
         """Spring positions relative to the sleeper centre, m: shape ``(springs,)``."""
         if self.springs == 1:
             return np.array([0.0])
-        half = 0.5 * self.separation
+        half = 0.5 * cast(float, self.separation)
         return np.array([-half, half])
+
+    def dynamic_stiffness(self, omega):
+        """Complex stiffness of the whole pad on a rigid base at the frequency ``omega``.
+
+        Parameters
+        ----------
+        omega : float or array_like
+            Angular frequency, rad/s, any shape and sign.
+
+        Returns
+        -------
+        complex or numpy.ndarray
+            ``k_p (1 + i eta_p sgn omega) + i omega c_p``, or the table's interpolation for a
+            measured pad (:meth:`measured`), N/m, in the shape of ``omega``.
+        """
+        return _evaluate(omega, _support_constants(self, 1, [0.0] * 5))
 
 
 @dataclass(frozen=True)
@@ -198,6 +424,7 @@ class Sleeper:
     mass: float = 140.0
 
     def __post_init__(self):
+        """Check the mass."""
         object.__setattr__(self, "mass", positive("Sleeper.mass", self.mass, "kg"))
 
 
@@ -218,6 +445,7 @@ class Ballast:
     loss_factor: float = 0.0
 
     def __post_init__(self):
+        """Check the fields."""
         object.__setattr__(self, "stiffness", positive("Ballast.stiffness", self.stiffness, "N/m"))
         object.__setattr__(self, "damping", non_negative("Ballast.damping", self.damping, "N s/m"))
         object.__setattr__(self, "loss_factor", non_negative("Ballast.loss_factor",
@@ -226,18 +454,56 @@ class Ballast:
 
 @numba.njit(cache=True)
 def support_stiffness_of(omega, constants):
-    """Complex stiffness (N/m) one rail spring meets at the fixed-frame frequency ``omega``.
+    """Complex stiffness one rail spring meets at the fixed-frame frequency ``omega``.
 
-    ``constants`` is :meth:`Track.support_constants`.  The same code serves a scalar ``omega``
-    (inside the wavenumber quadrature) and an array of them.
+    The same code serves a scalar ``omega`` (inside the wavenumber quadrature, once per
+    integrand evaluation) and an array of them.
+
+    Parameters
+    ----------
+    omega : float or numpy.ndarray
+        Fixed-frame angular frequency, rad/s, any sign.
+    constants : numpy.ndarray
+        :meth:`Track.support_constants`: ``[k_p, c_p, eta_p, k_b, c_b, eta_b, m_s, on_sleeper,
+        n]`` and, for a measured pad (``n > 0`` rows), ``log(omega_i)``, ``k'_i`` and ``eta_i``,
+        ``n`` values each (the pad's ``k_p, c_p, eta_p`` are then not read).
+
+    Returns
+    -------
+    complex or numpy.ndarray
+        The support stiffness (the module docstring), N/m.
     """
-    k_p, c_p, eta_p, k_b, c_b, eta_b, m_s, on_sleeper = constants
+    k_p, c_p, eta_p, k_b, c_b, eta_b, m_s, on_sleeper = constants[:8]
+    rows = int(constants[8])
     sign = np.sign(omega)
-    pad = k_p * (1.0 + 1j * eta_p * sign) + 1j * omega * c_p
+    if rows == 0:
+        pad = k_p * (1.0 + 1j * eta_p * sign) + 1j * omega * c_p
+    else:
+        # Linear in log-frequency, held beyond the ends (np.interp clamps; log 0 = -inf holds
+        # the first row down to omega = 0, where sign = 0 leaves the static stiffness real).
+        log_omega = np.log(np.abs(omega))
+        nodes = constants[9:9 + rows]
+        storage = np.interp(log_omega, nodes, constants[9 + rows:9 + 2 * rows])
+        loss = np.interp(log_omega, nodes, constants[9 + 2 * rows:9 + 3 * rows])
+        pad = storage * (1.0 + 1j * loss * sign)
     if on_sleeper == 0.0:
         return pad
     below = k_b * (1.0 + 1j * eta_b * sign) + 1j * omega * c_b - m_s * omega * omega
     return pad * below / (pad + below)
+
+
+def _support_constants(pad: Pad, share: int, below: list[float]) -> np.ndarray:
+    """:func:`support_stiffness_of`'s constants for ``1/share`` of ``pad`` on ``below``."""
+    table = [0.0] if pad.table is None else pad.table.interpolation_constants(share)
+    return np.array([pad.stiffness / share, pad.damping / share, pad.loss_factor, *below,
+                     *table])
+
+
+def _evaluate(omega, constants: np.ndarray):
+    """:func:`support_stiffness_of` at ``omega`` of any shape, in that shape."""
+    omega = np.asarray(omega, dtype=float)
+    flat = support_stiffness_of(np.atleast_1d(omega).ravel(), constants)
+    return flat.reshape(omega.shape)
 
 
 @dataclass(frozen=True)
@@ -252,11 +518,12 @@ class Track(TomlForm):
 
     rail: Rail = field(default_factory=Rail)
     pad: Pad = field(default_factory=Pad)
-    sleeper_spacing: float = paper.TABLE_1["sleeper_spacing"]
+    sleeper_spacing: float = cast(float, paper.TABLE_1["sleeper_spacing"])
     sleeper: Sleeper | None = None
     ballast: Ballast | None = None
 
     def __post_init__(self):
+        """Check that the parts are of their types and fit together."""
         if not isinstance(self.rail, Rail):
             raise ValueError(f"Track.rail must be a wheelrail.Rail, got {type(self.rail).__name__}")
         if not isinstance(self.pad, Pad):
@@ -281,16 +548,14 @@ class Track(TomlForm):
 
     @classmethod
     def paper(cls) -> Track:
-        """The slab track of the paper's Table 1 (half track, one rail)."""
-        return cls(
-            rail=Rail(**paper.TABLE_1["rail"]),
-            pad=Pad(**paper.TABLE_1["pad"]),
-            sleeper_spacing=paper.TABLE_1["sleeper_spacing"],
-        )
+        """Return the slab track of the paper's Table 1 (half track, one rail)."""
+        pad = Pad(stiffness=_PAD["stiffness"], damping=_PAD["damping"], length=_PAD["length"])
+        return cls(rail=Rail(**_RAIL), pad=pad,
+                   sleeper_spacing=cast(float, paper.TABLE_1["sleeper_spacing"]))
 
     @classmethod
     def ballasted(cls) -> Track:
-        """A typical ballasted high-speed track (half track, one rail).
+        """Return a typical ballasted high-speed track (half track, one rail).
 
         60E1 rail (:meth:`Rail.named`) on stiff pads (350 MN/m, 30 kN s/m, 0.15 m long, as a
         spring pair) on monobloc sleepers (140 kg per rail) on ballast (50 MN/m, 60 kN s/m per
@@ -317,39 +582,62 @@ class Track(TomlForm):
         return 0.5 * self.sleeper_spacing
 
     def support_constants(self) -> np.ndarray:
-        """The support of one rail spring as the numbers :func:`support_stiffness_of` reads:
-        ``[k_p, c_p, eta_p, k_b, c_b, eta_b, m_s, on_sleeper]`` (pad values per spring)."""
-        pad, springs = self.pad, self.pad.springs
+        """Return the support of one rail spring as :func:`support_stiffness_of` reads it.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``[k_p, c_p, eta_p, k_b, c_b, eta_b, m_s, on_sleeper, n]`` (per spring) and, for a
+            measured pad, its ``n`` table rows (:meth:`PadTable.interpolation_constants`).
+        """
+        springs = self.pad.springs
         below = [0.0, 0.0, 0.0, 0.0, 0.0]
-        if self.sleeper is not None:
+        if self.sleeper is not None and self.ballast is not None:
             # Each spring of a pair carries half the sleeper and ballast (module docstring).
             ballast = self.ballast
             below = [ballast.stiffness / springs, ballast.damping / springs, ballast.loss_factor,
                      self.sleeper.mass / springs, 1.0]
-        return np.array([pad.stiffness / springs, pad.damping / springs, pad.loss_factor, *below])
+        return _support_constants(self.pad, springs, below)
 
     def support_stiffness(self, omega):
-        """Complex stiffness (N/m) one rail spring meets at the fixed-frame frequency ``omega``
-        (rad/s, any shape): the pad on the rigid base or in series with the sleeper on the
-        ballast (the module docstring)."""
-        omega = np.asarray(omega, dtype=float)
-        flat = support_stiffness_of(np.atleast_1d(omega).ravel(), self.support_constants())
-        return flat.reshape(omega.shape)
+        """Complex stiffness one rail spring meets at the fixed-frame frequency ``omega``.
+
+        Parameters
+        ----------
+        omega : float or array_like
+            Angular frequency, rad/s, any shape and sign.
+
+        Returns
+        -------
+        complex or numpy.ndarray
+            The pad on the rigid base or in series with the sleeper on the ballast (the module
+            docstring), N/m, in the shape of ``omega``.
+        """
+        return _evaluate(omega, self.support_constants())
 
     def to_dict(self) -> dict:
         """Plain-data form (for TOML and cache keys), every field written.
 
         A pad's :attr:`Pad.separation` is written only when it was given: otherwise it follows
-        the pad's length, also after the length is edited in the file.  A zero pad loss factor
-        and the absent sleeper and ballast of a rigid base are left out (TOML has no ``None``),
-        so a slab track reads and writes as it always has.
+        the pad's length, also after the length is edited in the file.  A zero pad loss factor,
+        the absent table of a pad with a constant stiffness and the absent sleeper and ballast
+        of a rigid base are left out (TOML has no ``None``), so a slab track reads and writes as
+        it always has.  A measured pad's table is the sub-table ``pad.table`` of three equally
+        long lists, ``frequency_hz``, ``storage_stiffness`` and ``loss_factor``.
+
+        Returns
+        -------
+        dict
+            Tables ``rail``, ``pad`` (with ``table`` for a measured pad) and, on ballast,
+            ``sleeper`` and ``ballast``, and ``sleeper_spacing``.
         """
         out = asdict(self)
         pad = out["pad"]
         if not pad.pop("separation_given"):
             del pad["separation"]
-        if pad["loss_factor"] == 0.0:
-            del pad["loss_factor"]
+        for name, absent in (("loss_factor", 0.0), ("table", None)):
+            if pad[name] == absent:
+                del pad[name]
         for name in ("sleeper", "ballast"):
             if out[name] is None:
                 del out[name]
@@ -357,21 +645,43 @@ class Track(TomlForm):
 
     @classmethod
     def from_dict(cls, data: dict) -> Track:
-        """Inverse of :meth:`to_dict`; unknown, misspelt or missing keys raise ``ValueError``."""
+        """Inverse of :meth:`to_dict`.
+
+        Parameters
+        ----------
+        data : dict
+            As :meth:`to_dict` writes it.
+
+        Returns
+        -------
+        Track
+
+        Raises
+        ------
+        ValueError
+            For unknown, misspelt or missing keys, naming them, and for bad values, naming the
+            field.
+        """
         data = table_fields("Track", data, ("rail", "pad", "sleeper_spacing"),
                             ("sleeper", "ballast"))
         rail = table_fields("Track.rail", data["rail"], _names(Rail))
         pad = table_fields("Track.pad", data["pad"], ("stiffness", "damping", "length", "springs"),
-                           ("separation", "loss_factor"))
-        below = {}
+                           ("separation", "loss_factor", "table"))
+        if "table" in pad:
+            pad["table"] = PadTable(**table_fields("Track.pad.table", pad["table"],
+                                                   _names(PadTable)))
+        sleeper = ballast = None
         if "sleeper" in data:
-            below["sleeper"] = Sleeper(**table_fields("Track.sleeper", data["sleeper"],
-                                                      _names(Sleeper)))
+            sleeper = Sleeper(**table_fields("Track.sleeper", data["sleeper"], _names(Sleeper)))
         if "ballast" in data:
-            below["ballast"] = Ballast(**table_fields("Track.ballast", data["ballast"],
-                                                      _names(Ballast)))
+            ballast = Ballast(**table_fields("Track.ballast", data["ballast"], _names(Ballast)))
         return cls(rail=Rail(**rail), pad=Pad(**pad), sleeper_spacing=data["sleeper_spacing"],
-                   **below)
+                   sleeper=sleeper, ballast=ballast)
+
+
+def _listed(values) -> tuple:
+    """``values`` (a sequence or array, any contents) as a flat tuple for :class:`PadTable`."""
+    return tuple(np.atleast_1d(np.asarray(values)).tolist())
 
 
 def _names(cls) -> tuple[str, ...]:

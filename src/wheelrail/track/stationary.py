@@ -80,7 +80,7 @@ class FloquetTrack:
             raise ValueError(
                 f"the track's Floquet waves could not be separated at "
                 f"{omega[stuck][0] / (2 * np.pi):.6g} Hz: they neither grow nor decay over a "
-                f"bay. {_unusual_inputs(track) or 'Increase Pad.damping.'}"
+                f"bay. {_unusual_inputs(track) or _more_damping(track)}"
             )
         self.mu_right, self.vec_right = mu[..., :2], vec[..., :2]  # decay towards +x
         self.mu_left, self.vec_left = mu[..., 2:], vec[..., 2:]  # decay towards -x
@@ -150,8 +150,11 @@ _MOST_GROWTH = 1e9
 
 
 def _decay_rate(track: Track, omega: np.ndarray) -> np.ndarray:
-    """Decay rate (1/m) of the fastest-decaying wave along the track, per frequency: the free
-    rail's evanescent wave, or the rail on its pads smeared over the bay (at low frequency)."""
+    """Return the decay rate (1/m) of the fastest-decaying wave along the track, per frequency.
+
+    That is the free rail's evanescent wave, or the rail on its pads smeared over the bay (at low
+    frequency).
+    """
     EI = track.rail.bending_stiffness
     w = np.maximum(np.abs(omega), 1e-2)
     k, _ = wave_amplitudes(track.rail, w)
@@ -175,32 +178,52 @@ def _check_bay_growth(track: Track, omega: np.ndarray) -> None:
 
 
 def check_track_scales(track: Track) -> None:
-    """Refuse a track whose scales are a thousand times outside those of real tracks (a unit
-    slip, say), naming them: no receptance of such a track can be trusted."""
+    """Refuse a track whose scales are a thousand times outside those of real tracks.
+
+    Such a track (a unit slip, say) is named in the error: no receptance of it can be trusted.
+    """
     absurd = _unusual_inputs(track, margin=1e3)
     if absurd:
         raise ValueError(absurd + "Check the units of the Rail and Pad parameters.")
 
 
 def _unusual_inputs(track: Track, margin: float = 1.0) -> str:
-    """A sentence naming the track's scales that are outside those of real tracks widened by
-    ``margin`` either way (empty if none), so that an error caused by such an input says which
-    it is."""
+    """Name the track's scales that are outside those of real tracks widened by ``margin``.
+
+    The sentence (empty if there are none) lets an error caused by such an input say which it
+    is.  A measured pad is checked at the smallest and the largest of its storage stiffnesses.
+    """
     rail, pad, L = track.rail, track.pad, track.sleeper_spacing
     scales = [
         ("the rail's bar-wave speed sqrt(Rail.young/Rail.density)", "m/s",
          math.sqrt(rail.young / rail.density), 1e3, 1e4),
         ("the rail's shear-wave speed sqrt(shear_coefficient*shear/density)", "m/s",
          rail.shear_wave_speed, 3e2, 1e4),
-        ("the rail's bending stiffness against the pad's, "
-         "EI/(Pad.stiffness*Track.sleeper_spacing^3)", "",
-         rail.bending_stiffness / (pad.stiffness * L**3), 1e-3, 1e5),
-        ("the rail-on-pad frequency sqrt(Pad.stiffness/(rho*A*Track.sleeper_spacing))", "rad/s",
-         math.sqrt(pad.stiffness / (rail.mass_per_length * L)), 1e1, 1e5),
     ]
+    if pad.table is None:
+        stiffnesses = {"Pad.stiffness": pad.stiffness}
+    else:
+        storage = pad.table.storage_stiffness
+        stiffnesses = {"the smallest storage stiffness of Pad.table": min(storage),
+                       "the largest storage stiffness of Pad.table": max(storage)}
+    for name, k in stiffnesses.items():
+        scales += [
+            (f"the rail's bending stiffness against the pad's, "
+             f"EI/({name}*Track.sleeper_spacing^3)", "", rail.bending_stiffness / (k * L**3),
+             1e-3, 1e5),
+            (f"the rail-on-pad frequency sqrt({name}/(rho*A*Track.sleeper_spacing))", "rad/s",
+             math.sqrt(k / (rail.mass_per_length * L)), 1e1, 1e5),
+        ]
     odd = [f"{name} is {value:.3g}{' ' + unit if unit else ''} (real tracks: {lo:g} to {hi:g})"
            for name, unit, value, lo, hi in scales if not lo / margin <= value <= hi * margin]
     return "The track is outside the range of real tracks: " + "; ".join(odd) + ". " if odd else ""
+
+
+def _more_damping(track: Track) -> str:
+    """Say what to raise when the track's waves are too little damped to be told apart."""
+    if track.pad.table is None:
+        return "Increase Pad.damping."
+    return "Increase the loss factors of Pad.table."
 
 
 def _diag(v: np.ndarray) -> np.ndarray:
