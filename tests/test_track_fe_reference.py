@@ -50,8 +50,14 @@ BALLASTED = wr.Track.ballasted()  # a spring pair on a heaving and pitching slee
 BALLASTED_POINT = wr.Track(rail=BALLASTED.rail, pad=wr.Pad(stiffness=3.5e8, damping=3e4,
                            length=0.15, springs=1), sleeper=BALLASTED.sleeper,
                            ballast=BALLASTED.ballast, sleeper_spacing=0.6)
+# A measured pad (a stiffening table with a loss factor rising with frequency) on the sleepers.
+_ROWS_HZ = np.geomspace(2.0, 5000.0, 25)
+_MEASURED_PAD = wr.Pad.measured(_ROWS_HZ, 2.5e8 * (_ROWS_HZ / 2.0) ** 0.1,
+                                loss_factor=0.2 + 0.1 * np.sqrt(_ROWS_HZ / 5e3), length=0.15)
+BALLASTED_MEASURED = wr.Track(rail=BALLASTED.rail, pad=_MEASURED_PAD, sleeper=BALLASTED.sleeper,
+                              ballast=BALLASTED.ballast, sleeper_spacing=0.6)
 TRACKS = {"pair": PAPER, "single": SINGLE, "ballasted-pair": BALLASTED,
-          "ballasted-point": BALLASTED_POINT}
+          "ballasted-point": BALLASTED_POINT, "ballasted-measured": BALLASTED_MEASURED}
 PERIODIC = dict(hmax=0.01, bays=2, absorbing_bays=0, end="periodic")  # Richardson by default
 LAYER = dict(hmax=0.01, bays=200, absorbing_bays=40, eta_max=1.0, end="semi-infinite")
 CHECK_F = np.array([20.0, 100, 186, 300, 500, 700, 930, 945, 960, 1000, 1500, 2000, 2640, 4000])
@@ -236,7 +242,7 @@ def _outside_dips(ref, half_window=4, factor=0.3):
     return a >= factor * med
 
 
-def _compare(track, case, fe_options, freqs):
+def _compare(track, case, fe_options, freqs, tolerance=0.01):
     fn = _production()
     p, d = CASES[case]
     ref = fe_receptance(track, freqs, p + d, p, **fe_options)
@@ -244,7 +250,7 @@ def _compare(track, case, fe_options, freqs):
     keep = _outside_dips(ref)
     err = np.abs(got - ref) / np.abs(ref)
     mag = np.abs(np.abs(got) / np.abs(ref) - 1)
-    bad = keep & ((err > 0.01) | (mag > 0.01))
+    bad = keep & ((err > tolerance) | (mag > tolerance))
     msg = "; ".join(
         f"{f:.1f} Hz: |wr|={abs(g):.4e} |fe|={abs(r):.4e} complex err {e:.2%}"
         for f, g, r, e in zip(freqs[bad], got[bad], ref[bad], err[bad], strict=True)
@@ -261,8 +267,10 @@ def test_stationary_receptance_matches_fe(track, case):
     excluded as a dip: 950.7 Hz for the single spring above a sleeper, nothing else.  The
     ballasted tracks (sleepers as FE degrees of freedom, heave and pitch under a pair): max
     complex error 3.7e-6 (pair, point receptances), 9.6e-6 (pair, transfer), 1.1e-5 (point
-    pad), at 2793 Hz / 4000 Hz; excluded as a dip: 1137.8 Hz for the point pad above a sleeper."""
-    _compare(TRACKS[track], case, PERIODIC, COMPARE_F)
+    pad), at 2793 Hz / 4000 Hz; excluded as a dip: 1137.8 Hz for the point pad above a sleeper.
+    The measured (table) pad on the sleepers: 4.4e-6, 5.2e-6, 9.7e-6 at 3055 Hz / 4000 Hz;
+    excluded as a dip: 1137.8 Hz above a sleeper.  Held to 5e-5, twice the worst of these."""
+    _compare(TRACKS[track], case, PERIODIC, COMPARE_F, tolerance=5e-5)
 
 
 @pytest.mark.slow

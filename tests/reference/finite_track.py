@@ -11,7 +11,10 @@ are read, through their plain attributes.  The model is
   element size ``h`` (about ``h^4``, see ``tests/test_track_fe_reference.py``);
 * the rail pad at sleeper ``n`` as ``springs`` discrete spring-dashpots on nodes at
   ``n*L + offset``, each of complex stiffness
-  ``(k_p*(1 + i*eta_p*sgn omega) + i*omega*c_p)/springs``,
+  ``(k_p*(1 + i*eta_p*sgn omega) + i*omega*c_p)/springs`` or, for a measured pad (a table of
+  storage stiffness ``k'`` and loss factor ``eta`` against frequency), ``k'*(1 + i*eta*sgn
+  omega)/springs`` with both read off the table linearly in log-frequency and held beyond its
+  ends (the rule the pad documents, written out again here with ``np.interp``),
   to the rigid base or, for a track with a sleeper on ballast, to degrees of freedom of their
   own per sleeper: a rigid body that heaves (mass ``m_s`` on a ballast spring-dashpot
   ``k_b*(1 + i*eta_b*sgn omega) + i*omega*c_b`` to the ground) and, under a spring pair ``d``
@@ -192,6 +195,7 @@ class FiniteTrack:
         self.kp = float(pad.stiffness)
         self.cp = float(pad.damping)
         self.eta_p = float(getattr(pad, "loss_factor", 0.0))
+        self.table = getattr(pad, "table", None)
         self.nsprings = int(pad.springs)
         sleeper, ballast = getattr(track, "sleeper", None), getattr(track, "ballast", None)
         self.on_sleepers = sleeper is not None
@@ -313,7 +317,13 @@ class FiniteTrack:
 
     def support(self, omega):
         """Complex stiffness of one pad spring,
-        (k_p (1 + i eta_p sgn omega) + i omega c_p)/springs."""
+        (k_p (1 + i eta_p sgn omega) + i omega c_p)/springs, or the measured pad's table."""
+        if self.table is not None:
+            log_f = np.log(np.maximum(np.abs(omega), 1e-300) / (2 * np.pi))
+            log_nodes = np.log(self.table.frequency_hz)
+            k = np.interp(log_f, log_nodes, self.table.storage_stiffness)
+            eta = np.interp(log_f, log_nodes, self.table.loss_factor)
+            return k * (1.0 + 1j * eta * np.sign(omega)) / self.nsprings
         k = self.kp * (1.0 + 1j * self.eta_p * np.sign(omega))
         return (k + 1j * omega * self.cp) / self.nsprings
 
