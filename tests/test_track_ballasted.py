@@ -126,12 +126,25 @@ def test_loss_factor_damping_is_odd_in_frequency():
     assert np.all(wr.track_receptance(track, f).imag < 0)  # the support dissipates
 
 
-def test_named_rails():
-    r = wr.Rail.named("60E1")
-    assert math.isclose(r.mass_per_length, 60.21, rel_tol=2e-3)
-    assert math.isclose(wr.Rail.named("UIC54").mass_per_length, 54.77, rel_tol=2e-3)
-    assert wr.Rail.named("CHN60") == wr.Track.paper().rail
-    with pytest.raises(ValueError, match="'60E1', 'UIC54', 'CHN60'"):
+@pytest.mark.parametrize("name, area_cm2, inertia_cm4, kg_per_m", [
+    ("60E1", 76.70, 3038.3, 60.21),  # EN 13674-1
+    ("UIC54", 69.77, 2337.9, 54.77),  # EN 13674-1, as 54E1
+    ("CHN60", 76.9, 3055.0, None),  # the paper's Table 1
+])
+def test_named_rails_have_the_sections_of_the_standards(name, area_cm2, inertia_cm4, kg_per_m):
+    r = wr.Rail.named(name)
+    assert math.isclose(r.area, area_cm2 * 1e-4, rel_tol=1e-12)
+    assert math.isclose(r.inertia, inertia_cm4 * 1e-8, rel_tol=1e-12)
+    assert r.density == 7850.0 and r.young == 2.1e11 and r.shear_coefficient == 0.4
+    if kg_per_m is not None:
+        # The standard's mass per metre is its area at 7850 kg/m^3, to the 0.01 kg/m it quotes.
+        assert abs(r.mass_per_length - kg_per_m) <= 0.005
+    else:
+        assert r == wr.Track.paper().rail
+
+
+def test_an_unknown_rail_name_lists_the_known_ones():
+    with pytest.raises(ValueError, match=r"Rail\.named name.*'60E1', 'UIC54', 'CHN60'"):
         wr.Rail.named("UIC61")
 
 
