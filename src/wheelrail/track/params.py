@@ -452,12 +452,43 @@ class Ballast:
                                                              self.loss_factor))
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, nogil=True)
+def _measured_pad(omega, constants, rows):
+    """Return a measured pad's stiffness per spring at one frequency ``omega`` (rad/s).
+
+    Linear in log-frequency between the two rows found by bisection, the end rows held beyond
+    the table (``log 0 = -inf``: the first row at ``omega = 0``, where ``sgn 0 = 0`` leaves it
+    real); exactly the rows at the rows.  Written out rather than np.interp, which checks the
+    whole table on every call (ten times the cost of this).
+    """
+    x = math.log(abs(omega)) if omega != 0.0 else -math.inf
+    storage, loss = 9 + rows, 9 + 2 * rows  # where the columns start in constants
+    if x != x:  # NaN stays NaN
+        return complex(x, x)
+    if x <= constants[9]:
+        k, eta = constants[storage], constants[loss]
+    elif x >= constants[8 + rows]:
+        k, eta = constants[storage + rows - 1], constants[loss + rows - 1]
+    else:
+        lo, hi = 0, rows - 1
+        while hi - lo > 1:
+            mid = (lo + hi) // 2
+            if constants[9 + mid] <= x:
+                lo = mid
+            else:
+                hi = mid
+        t = (x - constants[9 + lo]) / (constants[9 + hi] - constants[9 + lo])
+        k = (1.0 - t) * constants[storage + lo] + t * constants[storage + hi]
+        eta = (1.0 - t) * constants[loss + lo] + t * constants[loss + hi]
+    return k * (1.0 + 1j * eta * np.sign(omega))
+
+
+@numba.njit(cache=True, nogil=True)
 def support_stiffness_of(omega, constants):
     """Complex stiffness one rail spring meets at the fixed-frame frequency ``omega``.
 
     The same code serves a scalar ``omega`` (inside the wavenumber quadrature, once per
-    integrand evaluation) and an array of them.
+    integrand evaluation) and a 1-D array of them.
 
     Parameters
     ----------
@@ -473,19 +504,19 @@ def support_stiffness_of(omega, constants):
     complex or numpy.ndarray
         The support stiffness (the module docstring), N/m.
     """
-    k_p, c_p, eta_p, k_b, c_b, eta_b, m_s, on_sleeper = constants[:8]
+    k_p, c_p, eta_p, k_b, c_b, eta_b, m_s, on_sleeper = (
+        constants[0], constants[1], constants[2], constants[3], constants[4], constants[5],
+        constants[6], constants[7])
     rows = int(constants[8])
     sign = np.sign(omega)
     if rows == 0:
         pad = k_p * (1.0 + 1j * eta_p * sign) + 1j * omega * c_p
+    elif isinstance(omega, float):
+        pad = _measured_pad(omega, constants, rows)
     else:
-        # Linear in log-frequency, held beyond the ends (np.interp clamps; log 0 = -inf holds
-        # the first row down to omega = 0, where sign = 0 leaves the static stiffness real).
-        log_omega = np.log(np.abs(omega))
-        nodes = constants[9:9 + rows]
-        storage = np.interp(log_omega, nodes, constants[9 + rows:9 + 2 * rows])
-        loss = np.interp(log_omega, nodes, constants[9 + 2 * rows:9 + 3 * rows])
-        pad = storage * (1.0 + 1j * loss * sign)
+        pad = np.empty(omega.shape, dtype=np.complex128)
+        for i in range(omega.size):
+            pad[i] = _measured_pad(omega[i], constants, rows)
     if on_sleeper == 0.0:
         return pad
     below = k_b * (1.0 + 1j * eta_b * sign) + 1j * omega * c_b - m_s * omega * omega
