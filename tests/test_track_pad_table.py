@@ -14,7 +14,7 @@ import pytest
 
 import wheelrail as wr
 from wheelrail.track.moving import moving_receptance
-from wheelrail.track.params import PadTable
+from wheelrail.track.params import PadTable, support_stiffness_of
 
 C400 = 400 / 3.6
 F = np.array([10.0, 60.0, 85.0, 150.0, 400.0, 560.0, 1000.0, 2500.0])
@@ -106,6 +106,15 @@ def test_table_is_held_beyond_its_ends_and_real_at_rest():
     np.testing.assert_array_equal(MEASURED.dynamic_stiffness([2 * np.pi * 5001.0, 1e6]), last)
     at_rest = MEASURED.dynamic_stiffness(0.0)
     assert at_rest == STORAGE[0] and at_rest.imag == 0.0 and MEASURED.stiffness == STORAGE[0]
+
+
+def test_scalar_and_array_evaluation_agree():
+    # The moving route evaluates one frequency at a time, the stationary one arrays of them.
+    constants = _ballasted(MEASURED).support_constants()
+    omega = np.r_[0.0, -2 * np.pi * ROWS_HZ[::4], 2 * np.pi * np.geomspace(0.5, 2e4, 50)]
+    one_by_one = [support_stiffness_of(float(w), constants) for w in omega]
+    np.testing.assert_array_equal(one_by_one, support_stiffness_of(omega, constants))
+    assert np.isnan(support_stiffness_of(np.nan, constants))
 
 
 def test_conjugate_symmetry():
