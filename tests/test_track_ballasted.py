@@ -172,6 +172,12 @@ def test_slab_track_dict_is_unchanged_by_the_new_fields():
     assert set(d["pad"]) == {"stiffness", "damping", "length", "springs"}
 
 
+def test_a_ballast_loss_factor_left_out_of_a_file_is_zero():
+    data = BALLASTED.to_dict()
+    assert data["ballast"].pop("loss_factor") == 0.0
+    assert wr.Track.from_dict(data) == BALLASTED
+
+
 def test_toml_keys_are_strict():
     data = BALLASTED.to_dict()
     data["ballast"]["stifness"] = data["ballast"].pop("stiffness")

@@ -653,8 +653,9 @@ class Track(TomlForm):
         the pad's length, also after the length is edited in the file.  A zero pad loss factor,
         the absent table of a pad with a constant stiffness and the absent sleeper and ballast
         of a rigid base are left out (TOML has no ``None``), so a slab track reads and writes as
-        it always has.  A measured pad's table is the sub-table ``pad.table`` of three equally
-        long lists, ``frequency_hz``, ``storage_stiffness`` and ``loss_factor``.
+        it always has.  A ballast's loss factor is always written but may be left out of a file
+        (it is then 0, as a pad's).  A measured pad's table is the sub-table ``pad.table`` of
+        three equally long lists, ``frequency_hz``, ``storage_stiffness`` and ``loss_factor``.
 
         Returns
         -------
@@ -705,7 +706,8 @@ class Track(TomlForm):
         if "sleeper" in data:
             sleeper = Sleeper(**table_fields("Track.sleeper", data["sleeper"], _names(Sleeper)))
         if "ballast" in data:
-            ballast = Ballast(**table_fields("Track.ballast", data["ballast"], _names(Ballast)))
+            ballast = Ballast(**table_fields("Track.ballast", data["ballast"],
+                                             ("stiffness", "damping"), ("loss_factor",)))
         return cls(rail=Rail(**rail), pad=Pad(**pad), sleeper_spacing=data["sleeper_spacing"],
                    sleeper=sleeper, ballast=ballast)
 
