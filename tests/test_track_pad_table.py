@@ -110,10 +110,12 @@ def test_table_is_held_beyond_its_ends_and_real_at_rest():
 
 def test_scalar_and_array_evaluation_agree():
     # The moving route evaluates one frequency at a time, the stationary one arrays of them.
+    # Same arithmetic, but the array loop may be vectorised with other roundings: a few ulps.
     constants = _ballasted(MEASURED).support_constants()
     omega = np.r_[0.0, -2 * np.pi * ROWS_HZ[::4], 2 * np.pi * np.geomspace(0.5, 2e4, 50)]
-    one_by_one = [support_stiffness_of(float(w), constants) for w in omega]
-    np.testing.assert_array_equal(one_by_one, support_stiffness_of(omega, constants))
+    one_by_one = np.array([support_stiffness_of(float(w), constants) for w in omega])
+    np.testing.assert_allclose(one_by_one, support_stiffness_of(omega, constants), rtol=2e-15,
+                               atol=0.0)
     assert np.isnan(support_stiffness_of(np.nan, constants))
 
 
@@ -162,6 +164,33 @@ def test_measured_pad_round_trips_through_toml_exactly(pad, on):
     assert back.pad.table.storage_stiffness == pad.table.storage_stiffness  # bit for bit
     assert back.pad.separation_given == pad.separation_given
     assert hash(back) == hash(track)
+
+
+def test_a_measured_pad_in_a_file_needs_only_its_geometry_and_table():
+    # The static stiffness and the damping follow from the table; given, they must agree.
+    table = "\n".join(["[pad.table]", f"frequency_hz = {ROWS_HZ[:3].tolist()}",
+                        f"storage_stiffness = {STORAGE[:3].tolist()}",
+                        f"loss_factor = {LOSS[:3].tolist()}"])
+    rest = "sleeper_spacing = 0.65\n[rail]\n" + "\n".join(
+        f"{k} = {v}" for k, v in wr.Track.paper().to_dict()["rail"].items())
+    short = wr.Track.from_toml(f"{rest}\n[pad]\nlength = 0.15\nsprings = 2\n{table}")
+    assert short.pad == wr.Pad.measured(ROWS_HZ[:3], STORAGE[:3], loss_factor=LOSS[:3],
+                                        length=0.15)
+    with pytest.raises(ValueError, match=r"Pad\.stiffness .* first storage stiffness"):
+        wr.Track.from_toml(f"{rest}\n[pad]\nlength = 0.15\nsprings = 2\nstiffness = 1e8\n"
+                           f"{table}")
+    with pytest.raises(ValueError, match=r"Track\.pad.*length"):
+        wr.Track.from_toml(f"{rest}\n[pad]\nsprings = 2\n{table}")
+
+
+def test_a_scenario_file_replaces_the_papers_pad_by_a_measured_one_whole(tmp_path):
+    path = tmp_path / "measured.toml"
+    path.write_text("\n".join([
+        "speed_kmh = 300", "[track.pad]", "length = 0.15", "springs = 2", "[track.pad.table]",
+        "frequency_hz = [10.0, 1000.0]", "storage_stiffness = [2e8, 3e8]",
+        "loss_factor = [0.2, 0.3]", "[[wheelsets]]"]))
+    pad = wr.load_scenario(path).track.pad
+    assert pad.stiffness == 2e8 and pad.damping == 0.0 and pad.table.frequency_hz == (10.0, 1000.0)
 
 
 def test_a_changed_row_changes_the_dict_the_cache_is_keyed_on():

@@ -27,7 +27,7 @@ from .scenario import Axle, Scenario
 from .scenario_file import load_scenario
 from .steady import steady_state
 from .track import RailGreensFunction, rail_greens_function, track_receptance
-from .track.params import Ballast, Pad, Rail, Sleeper, Track
+from .track.params import Ballast, Pad, PadTable, Rail, Sleeper, Track
 from .wheelset import Wheelset, wheelset_greens_functions, wheelset_receptance
 
 __version__ = "0.1.0"
@@ -46,6 +46,7 @@ __all__ = [
     "Indentation",
     "load_scenario",
     "Pad",
+    "PadTable",
     "paper",
     "Polygonisation",
     "ProfileRoughness",

@@ -110,7 +110,12 @@ def _scenario_from_data(data: dict, folder: Path) -> Scenario:
     speed_kmh = data.pop("speed_kmh", None)
     data["speed"] = _speed_m_per_s(data.get("speed"), speed_kmh)
     track_table = data.get("track", {})
-    data["track"] = Track.from_dict(_merged(Track.paper().to_dict(), track_table, "track"))
+    defaults = Track.paper().to_dict()
+    if isinstance(track_table, dict) and isinstance(track_table.get("pad"), dict) and (
+            "table" in track_table["pad"]):
+        # A measured pad replaces the paper's whole: its stiffness and damping are the table's.
+        del defaults["pad"]
+    data["track"] = Track.from_dict(_merged(defaults, track_table, "track"))
     if "distance" not in data:
         data["distance"] = _PAPER_BAYS * data["track"].sleeper_spacing
     wheelsets = data["wheelsets"]

@@ -1,7 +1,7 @@
 """The infinite periodically supported track (paper Section 2.1).
 
-Public surface: the parameters :class:`Rail`, :class:`Pad`, :class:`Sleeper`, :class:`Ballast`
-and :class:`Track`;
+Public surface: the parameters :class:`Rail`, :class:`Pad` (with a measured :class:`PadTable`),
+:class:`Sleeper`, :class:`Ballast` and :class:`Track`;
 :func:`track_receptance` (stationary and moving-load receptances) and
 :func:`rail_greens_function`, which returns a :class:`RailGreensFunction` (the time-domain moving
 Green's function ``G^R``), computed with the wavenumber :class:`Quadrature`.
@@ -9,11 +9,12 @@ Green's function ``G^R``), computed with the wavenumber :class:`Quadrature`.
 
 from .api import RailGreensFunction, rail_greens_function, track_receptance
 from .moving import Quadrature
-from .params import Ballast, Pad, Rail, Sleeper, Track
+from .params import Ballast, Pad, PadTable, Rail, Sleeper, Track
 
 __all__ = [
     "Ballast",
     "Pad",
+    "PadTable",
     "Quadrature",
     "Rail",
     "RailGreensFunction",

@@ -697,11 +697,18 @@ class Track(TomlForm):
         data = table_fields("Track", data, ("rail", "pad", "sleeper_spacing"),
                             ("sleeper", "ballast"))
         rail = table_fields("Track.rail", data["rail"], _names(Rail))
-        pad = table_fields("Track.pad", data["pad"], ("stiffness", "damping", "length", "springs"),
-                           ("separation", "loss_factor", "table"))
-        if "table" in pad:
-            pad["table"] = PadTable(**table_fields("Track.pad.table", pad["table"],
-                                                   _names(PadTable)))
+        measured = isinstance(data["pad"], dict) and "table" in data["pad"]
+        # A measured pad's static stiffness is its table's first row and its damping is in the
+        # table, so a file need not repeat them (as written, they are checked against it).
+        pad = table_fields("Track.pad", data["pad"],
+                           ("length", "springs") if measured else
+                           ("stiffness", "damping", "length", "springs"),
+                           ("separation", "loss_factor", "table", "stiffness", "damping"))
+        if measured:
+            table = PadTable(**table_fields("Track.pad.table", pad["table"], _names(PadTable)))
+            pad["table"] = table
+            pad.setdefault("stiffness", table.storage_stiffness[0])
+            pad.setdefault("damping", 0.0)
         sleeper = ballast = None
         if "sleeper" in data:
             sleeper = Sleeper(**table_fields("Track.sleeper", data["sleeper"], _names(Sleeper)))
