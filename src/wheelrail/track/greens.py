@@ -447,7 +447,8 @@ def _transform_offset(q, g, window, df, n_fft, spacing, step, j0):
     before = np.zeros((len(p), n_fft - keep))
     term = np.empty_like(before)
     spec = np.zeros(n_fft, dtype=complex)
-    for jj in range(n_h):
+    # G^R is real, so g_-j = conj(g_j): only j >= 0 are transformed.
+    for jj in range(j0, n_h):
         spec[: n_pos + 1] = q[:, jj] * window
         spec[n_fft - n_pos:] = np.conj(q[1:, n_h - 1 - jj] * window[1:])[::-1]
         # The coincident-point response jumps at tau = 0+ by the shear-wave step (a 1/(i*Omega)
@@ -460,11 +461,16 @@ def _transform_offset(q, g, window, df, n_fft, spacing, step, j0):
             spec[n_fft - n_pos:] -= np.conj(smooth[1:])[::-1]
         col = np.fft.ifft(spec) * (n_fft * df)
         g[jj] = col[:keep]
-        if step is not None and jj == j0:
-            g[jj] += step * np.exp(-np.arange(keep) / (n_fft * df) / _STEP_DECAY)
-        # real part of phase * col at tau < 0, without forming the complex product
-        before += np.multiply.outer(phases[:, jj].real, col[keep:].real, out=term)
-        before -= np.multiply.outer(phases[:, jj].imag, col[keep:].imag, out=term)
+        if jj == j0:
+            if step is not None:
+                g[jj] += step * np.exp(-np.arange(keep) / (n_fft * df) / _STEP_DECAY)
+        else:
+            np.conjugate(g[jj], out=g[n_h - 1 - jj])
+        # Re(phase_j col_j) at tau < 0, without forming the complex product; the phases are
+        # conjugate too, so harmonic -j adds the same again.
+        pair = 1.0 if jj == j0 else 2.0
+        before += np.multiply.outer(pair * phases[:, jj].real, col[keep:].real, out=term)
+        before -= np.multiply.outer(pair * phases[:, jj].imag, col[keep:].imag, out=term)
     # The truncated spectrum leaks a little response to tau < 0 (Gibbs at the wave fronts):
     # measured over load positions across the bay, relative to the causal peak (in blocks of
     # delays, so that no full-length complex product is formed).
