@@ -39,7 +39,7 @@ import numpy as np
 from .._validate import finite_array, non_negative, positive
 from .beam import beam_constants, receptance_scalar
 from .lattice import reciprocal, reduced_lattice_triple, regular_omega
-from .params import Track, support_stiffness_of
+from .params import Track, pitch_stiffness_of, support_stiffness_of
 from .stationary import check_track_scales
 
 
@@ -310,6 +310,51 @@ def _integrand(Om, kap, shift, e, params, cos_e, sin_e, j0, re, im):
     im[j0] = free.imag
 
 
+@numba.njit(cache=True, nogil=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+def _pitching_integrand(Om, kap, shift, e, params, cos_e, sin_e, j0, re, im):
+    """:func:`_integrand` for a spring pair whose sleeper pitches with an inertia of its own.
+
+    The support is then the matrix ``S = [[a, b], [b, a]]``, ``a, b = (s_h +- s_r)/2`` (the
+    module docstring of :mod:`wheelrail.track.params`), and Sherman-Morrison with ``S`` in
+    place of ``s I``: ``z = (I + S A')^-1 S v`` replaces ``s*y'`` and ``X = v^H z`` replaces
+    ``s*x``, so that ``D = 1/H(kappa) + X/L`` and ``T_j = H(beta) (u_j . z)/(L D)``.  A
+    function of its own, not a branch in :func:`_integrand`: under the fast-math flags any
+    change there moves the default track's numbers by rounding.
+    """
+    EI, kGA, rhoA, rhoI, L, c, tail, b_reg = params[:8]
+    w = regular_omega(Om - kap * c)
+    w2 = w * w
+    s_h = support_stiffness_of(w, params[8:])
+    s_r = pitch_stiffness_of(w, params[8:])
+    s0, sd, sm = reduced_lattice_triple(e[1] - e[0], kap, w, L, EI, kGA, rhoA, rhoI)
+    a = 0.5 * (s_h + s_r)
+    b = 0.5 * (s_h - s_r)
+    m00 = 1.0 + a * s0 + b * sd
+    m01 = a * sm + b * s0
+    m10 = b * s0 + a * sd
+    m11 = 1.0 + b * sm + a * s0
+    inv_det = reciprocal(m00 * m11 - m01 * m10)
+    v0_sq = complex(math.cos(2.0 * kap * e[0]), math.sin(2.0 * kap * e[0]))
+    v1_sq = v0_sq.conjugate()
+    uz0 = (m11 * (a + b * v1_sq) - m01 * (b + a * v1_sq)) * inv_det
+    uz1 = (m00 * (a + b * v0_sq) - m10 * (b + a * v0_sq)) * inv_det
+    shear_part = EI * kap * kap + kGA - rhoI * w2
+    inv_hk = ((kGA * kap * kap - rhoA * w2) * shear_part - kGA * kGA * kap * kap) / shear_part
+    inv_d = reciprocal(inv_hk + (uz0 + uz1) / L)
+    scale = -inv_d / L
+    even = scale * (uz0 + uz1)
+    odd = scale * 1j * (uz0 - uz1)
+    er, ei, o_r, oi = even.real, even.imag, odd.real, odd.imag
+    for jj in range(len(shift)):
+        beta = kap - shift[jj]
+        hb = receptance_scalar(beta * beta, w2, EI, kGA, rhoA, rhoI)
+        re[jj] = hb * (er * cos_e[jj] + o_r * sin_e[jj])
+        im[jj] = hb * (ei * cos_e[jj] + oi * sin_e[jj])
+    free = inv_d - tail / (kap * kap + b_reg * b_reg)
+    re[j0] = free.real
+    im[j0] = free.imag
+
+
 @numba.njit(cache=True, nogil=True, fastmath={"nsz", "arcp", "contract", "reassoc"})
 def _panel(Om, a, b, shift, distances, sides, e, params, cos_e, sin_e, j0, values, sums, kron):
     """Kronrod sums over [a, b] into ``kron``; returns the largest ``|Kronrod - Gauss|``.
@@ -329,8 +374,14 @@ def _panel(Om, a, b, shift, distances, sides, e, params, cos_e, sin_e, j0, value
     n_j, n_x = kron.shape
     re = values[:15]
     im = values[15:]
-    for i in range(15):
-        _integrand(Om, mid + half * _NODES[i], shift, e, params, cos_e, sin_e, j0, re[i], im[i])
+    if len(e) == 2 and params[15] != params[14]:  # the sleeper's pitch has a mass of its own
+        for i in range(15):
+            _pitching_integrand(Om, mid + half * _NODES[i], shift, e, params, cos_e, sin_e, j0,
+                                re[i], im[i])
+    else:
+        for i in range(15):
+            _integrand(Om, mid + half * _NODES[i], shift, e, params, cos_e, sin_e, j0, re[i],
+                       im[i])
     err_sq = 0.0
     for ir in range(len(distances)):
         sums[:, :] = 0.0  # A, B, C, D of the Kronrod rule, then of the Gauss rule

@@ -15,11 +15,24 @@ pad in series with the sleeper on the ballast,
 with ``s_p`` the pad's own complex stiffness, evaluated at the fixed-frame frequency ``omega``
 (the moving-load method needs nothing else: the support only becomes frequency dependent).
 
-Under a spring pair ``d`` apart the sleeper also pitches.  It is given the rotational inertia
-``m_s*d^2/4`` (``m_s*b_s^2/12`` at the default separation: its mass spread over the pad length)
-and the ballast the rotational stiffness and damping ``(k_b, c_b)*d^2/4`` of a bed under the pad.
-Heave and pitch then act on the two springs alike, and each spring meets the series formula
-above with half of ``s_p``, ``k_b``, ``c_b`` and ``m_s``: the 2x2 support matrix is diagonal.
+Under a spring pair ``d`` apart (springs at ``e = -+d/2``) the sleeper also pitches, with the
+rotational inertia ``J`` (:attr:`Sleeper.rotational_inertia`; by default ``m_s*d^2/4``, which is
+``m_s*b_s^2/12`` at the default separation: its mass spread over the pad length), and the ballast
+resists the pitch with ``(k_b, c_b, eta_b)`` times ``d^2/4`` (a bed under the pad).  The pair's
+displacements ``u_0, u_1`` then split into heave ``(u_0 + u_1)/2`` and pitch ``(u_1 - u_0)/d``,
+each of which meets its own series formula per spring:
+
+    s_h = (s_p/2) D_h / (D_h + s_p),           D_h = k_b~ - m_s omega^2,
+    s_r = (s_p/2) D_t / (D_t + s_p d^2/4),     D_t = k_b~ d^2/4 - J omega^2,
+
+(``k_b~ = k_b (1 + i eta_b sgn omega) + i omega c_b``), i.e. ``s_r`` is ``s_h`` with ``m_s``
+replaced by ``4 J/d^2``.  The forces on the rail are ``F = -S u`` with the support matrix
+
+    S = [[a, b], [b, a]],   a = (s_h + s_r)/2,   b = (s_h - s_r)/2.
+
+At the default inertia ``s_r = s_h``: ``S`` is diagonal, and each spring meets the scalar
+``s_h``, the formula above with half of ``s_p``, ``k_b``, ``c_b`` and ``m_s``.  Under a point pad
+the sleeper only heaves and its rotational inertia plays no part.
 
 A measured pad (:meth:`Pad.measured`) replaces ``s_p`` by a table of its complex dynamic
 stiffness ``k'(f) (1 + i eta(f))`` against frequency (:class:`PadTable`).  Storage stiffness
@@ -408,24 +421,35 @@ class Pad:
             ``k_p (1 + i eta_p sgn omega) + i omega c_p``, or the table's interpolation for a
             measured pad (:meth:`measured`), N/m, in the shape of ``omega``.
         """
-        return _evaluate(omega, _support_constants(self, 1, [0.0] * 5))
+        return _evaluate(omega, _support_constants(self, 1, [0.0] * 6))
 
 
 @dataclass(frozen=True)
 class Sleeper:
-    """The sleeper under one rail as a rigid mass (half a monobloc sleeper for a half track).
+    """The sleeper under one rail as a rigid body (half a monobloc sleeper for a half track).
 
     Parameters
     ----------
-    mass : m_s, kg (> 0).  Under a point pad the sleeper only heaves; under a spring pair ``d``
-        apart it also pitches, with the rotational inertia ``m_s*d^2/4`` (the module docstring).
+    mass : float
+        m_s, kg (> 0).
+    rotational_inertia : float or None
+        J, kg m^2 (> 0): the sleeper's inertia against pitching (rotation about the axis across
+        the track) under a spring pair.  ``None`` (default): ``m_s*d^2/4`` for springs ``d``
+        apart, under which the pair's support matrix is diagonal (the module docstring).  Under
+        a point pad (``Pad.springs = 1``) the sleeper only heaves and ``J`` is not used.  Only
+        an inertia given explicitly is written to TOML.
     """
 
     mass: float = 140.0
+    rotational_inertia: float | None = None
 
     def __post_init__(self):
-        """Check the mass."""
+        """Check the mass and the rotational inertia."""
         object.__setattr__(self, "mass", positive("Sleeper.mass", self.mass, "kg"))
+        if self.rotational_inertia is not None:
+            object.__setattr__(self, "rotational_inertia", positive(
+                "Sleeper.rotational_inertia", self.rotational_inertia,
+                "kg m^2, or None for m_s*d^2/4"))
 
 
 @dataclass(frozen=True)
@@ -462,65 +486,101 @@ def _measured_pad(omega, constants, rows):
     whole table on every call (ten times the cost of this).
     """
     x = math.log(abs(omega)) if omega != 0.0 else -math.inf
-    storage, loss = 9 + rows, 9 + 2 * rows  # where the columns start in constants
+    storage, loss = 10 + rows, 10 + 2 * rows  # where the columns start in constants
     if x != x:  # NaN stays NaN
         return complex(x, x)
-    if x <= constants[9]:
+    if x <= constants[10]:
         k, eta = constants[storage], constants[loss]
-    elif x >= constants[8 + rows]:
+    elif x >= constants[9 + rows]:
         k, eta = constants[storage + rows - 1], constants[loss + rows - 1]
     else:
         lo, hi = 0, rows - 1
         while hi - lo > 1:
             mid = (lo + hi) // 2
-            if constants[9 + mid] <= x:
+            if constants[10 + mid] <= x:
                 lo = mid
             else:
                 hi = mid
-        t = (x - constants[9 + lo]) / (constants[9 + hi] - constants[9 + lo])
+        t = (x - constants[10 + lo]) / (constants[10 + hi] - constants[10 + lo])
         k = (1.0 - t) * constants[storage + lo] + t * constants[storage + hi]
         eta = (1.0 - t) * constants[loss + lo] + t * constants[loss + hi]
     return k * (1.0 + 1j * eta * np.sign(omega))
 
 
 @numba.njit(cache=True, nogil=True)
-def support_stiffness_of(omega, constants):
-    """Complex stiffness one rail spring meets at the fixed-frame frequency ``omega``.
+def _pad_stiffness(omega, constants):
+    """Return the pad's stiffness per spring at ``omega`` (scalar or 1-D array), rad/s."""
+    rows = int(constants[9])
+    if rows == 0:
+        return constants[0] * (1.0 + 1j * constants[2] * np.sign(omega)) + 1j * omega * constants[1]
+    if isinstance(omega, float):
+        return _measured_pad(omega, constants, rows)
+    pad = np.empty(omega.shape, dtype=np.complex128)
+    for i in range(omega.size):
+        pad[i] = _measured_pad(omega[i], constants, rows)
+    return pad
 
-    The same code serves a scalar ``omega`` (inside the wavenumber quadrature, once per
-    integrand evaluation) and a 1-D array of them.
+
+@numba.njit(cache=True, nogil=True)
+def _in_series(pad, omega, constants, mass):
+    """``pad`` in series with the ballast per spring under ``mass`` (kg) at ``omega``."""
+    k_b, c_b, eta_b = constants[3], constants[4], constants[5]
+    below = k_b * (1.0 + 1j * eta_b * np.sign(omega)) + 1j * omega * c_b - mass * omega * omega
+    return pad * below / (pad + below)
+
+
+@numba.njit(cache=True, nogil=True)
+def support_stiffness_of(omega, constants):
+    """Complex stiffness one rail spring meets in heave at the fixed-frame frequency ``omega``.
+
+    The heave channel ``s_h`` of the module docstring: the whole support of each spring when
+    the pair's support matrix is diagonal (the default sleeper inertia, a point pad or the
+    rigid base).  The same code serves a scalar ``omega`` (inside the wavenumber quadrature,
+    once per integrand evaluation) and a 1-D array of them.
 
     Parameters
     ----------
     omega : float or numpy.ndarray
         Fixed-frame angular frequency, rad/s, any sign.
     constants : numpy.ndarray
-        :meth:`Track.support_constants`: ``[k_p, c_p, eta_p, k_b, c_b, eta_b, m_s, on_sleeper,
-        n]`` and, for a measured pad (``n > 0`` rows), ``log(omega_i)``, ``k'_i`` and ``eta_i``,
-        ``n`` values each (the pad's ``k_p, c_p, eta_p`` are then not read).
+        :meth:`Track.support_constants`: ``[k_p, c_p, eta_p, k_b, c_b, eta_b, m_s, m_r,
+        on_sleeper, n]`` and, for a measured pad (``n > 0`` rows), ``log(omega_i)``, ``k'_i``
+        and ``eta_i``, ``n`` values each (the pad's ``k_p, c_p, eta_p`` are then not read).
 
     Returns
     -------
     complex or numpy.ndarray
         The support stiffness (the module docstring), N/m.
     """
-    k_p, c_p, eta_p, k_b, c_b, eta_b, m_s, on_sleeper = (
-        constants[0], constants[1], constants[2], constants[3], constants[4], constants[5],
-        constants[6], constants[7])
-    rows = int(constants[8])
-    sign = np.sign(omega)
-    if rows == 0:
-        pad = k_p * (1.0 + 1j * eta_p * sign) + 1j * omega * c_p
-    elif isinstance(omega, float):
-        pad = _measured_pad(omega, constants, rows)
-    else:
-        pad = np.empty(omega.shape, dtype=np.complex128)
-        for i in range(omega.size):
-            pad[i] = _measured_pad(omega[i], constants, rows)
-    if on_sleeper == 0.0:
+    pad = _pad_stiffness(omega, constants)
+    if constants[8] == 0.0:
         return pad
-    below = k_b * (1.0 + 1j * eta_b * sign) + 1j * omega * c_b - m_s * omega * omega
-    return pad * below / (pad + below)
+    return _in_series(pad, omega, constants, constants[6])
+
+
+@numba.njit(cache=True, nogil=True)
+def pitch_stiffness_of(omega, constants):
+    """Complex stiffness one spring of a pair meets in pitch at the fixed-frame ``omega``.
+
+    The pitch channel ``s_r`` of the module docstring: :func:`support_stiffness_of` with the
+    sleeper's mass per spring ``m_s`` replaced by its pitch's, ``m_r = 2 J/d^2``.
+
+    Parameters
+    ----------
+    omega : float or numpy.ndarray
+        Fixed-frame angular frequency, rad/s, any sign.
+    constants : numpy.ndarray
+        As for :func:`support_stiffness_of`.
+
+    Returns
+    -------
+    complex or numpy.ndarray
+        The pitch stiffness per spring, N/m.
+    """
+    pad = _pad_stiffness(omega, constants)
+    if constants[8] == 0.0:
+        return pad
+    return _in_series(pad, omega, constants, constants[7])
 
 
 def _support_constants(pad: Pad, share: int, below: list[float]) -> np.ndarray:
@@ -530,10 +590,10 @@ def _support_constants(pad: Pad, share: int, below: list[float]) -> np.ndarray:
                      *table])
 
 
-def _evaluate(omega, constants: np.ndarray):
-    """:func:`support_stiffness_of` at ``omega`` of any shape, in that shape."""
+def _evaluate(omega, constants: np.ndarray, channel=support_stiffness_of):
+    """``channel`` (:func:`support_stiffness_of`) at ``omega`` of any shape, in that shape."""
     omega = np.asarray(omega, dtype=float)
-    flat = support_stiffness_of(np.atleast_1d(omega).ravel(), constants)
+    flat = channel(np.atleast_1d(omega).ravel(), constants)
     return flat.reshape(omega.shape)
 
 
@@ -618,20 +678,31 @@ class Track(TomlForm):
         Returns
         -------
         numpy.ndarray
-            ``[k_p, c_p, eta_p, k_b, c_b, eta_b, m_s, on_sleeper, n]`` (per spring) and, for a
-            measured pad, its ``n`` table rows (:meth:`PadTable.interpolation_constants`).
+            ``[k_p, c_p, eta_p, k_b, c_b, eta_b, m_s, m_r, on_sleeper, n]`` (per spring; ``m_r``
+            the pitch's mass per spring, ``2 J/d^2`` (:func:`pitch_stiffness_of`), or ``m_s``
+            itself at the default inertia and under a point pad) and, for a measured pad, its
+            ``n`` table rows (:meth:`PadTable.interpolation_constants`).
         """
         springs = self.pad.springs
-        below = [0.0, 0.0, 0.0, 0.0, 0.0]
+        below = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
         if self.sleeper is not None and self.ballast is not None:
             # Each spring of a pair carries half the sleeper and ballast (module docstring).
-            ballast = self.ballast
+            ballast, sleeper = self.ballast, self.sleeper
+            heave_mass = sleeper.mass / springs
+            pitch_mass = heave_mass
+            if springs == 2 and sleeper.rotational_inertia is not None:
+                pitch_mass = 2.0 * sleeper.rotational_inertia / cast(float, self.pad.separation)**2
             below = [ballast.stiffness / springs, ballast.damping / springs, ballast.loss_factor,
-                     self.sleeper.mass / springs, 1.0]
+                     heave_mass, pitch_mass, 1.0]
         return _support_constants(self.pad, springs, below)
 
     def support_stiffness(self, omega):
-        """Complex stiffness one rail spring meets at the fixed-frame frequency ``omega``.
+        """Complex stiffness one rail spring meets in heave at the fixed-frame frequency ``omega``.
+
+        With a sleeper whose pitch differs from its heave (a given
+        :attr:`Sleeper.rotational_inertia` under a spring pair) this is the heave channel
+        ``s_h`` only, the stiffness each spring meets when both move alike; the whole support is
+        :meth:`support_matrix`.
 
         Parameters
         ----------
@@ -646,6 +717,34 @@ class Track(TomlForm):
         """
         return _evaluate(omega, self.support_constants())
 
+    def support_matrix(self, omega) -> np.ndarray:
+        """Return the support matrix ``S`` of one sleeper's springs at the fixed-frame ``omega``.
+
+        The forces on the rail at the springs (:attr:`Pad.offsets`, in that order) are
+        ``F = -S u`` for the rail displacements ``u`` there (the module docstring).
+
+        Parameters
+        ----------
+        omega : float or array_like
+            Angular frequency, rad/s, any shape and sign.
+
+        Returns
+        -------
+        numpy.ndarray
+            Complex, N/m, shape ``omega.shape + (springs, springs)``: ``[[s]]`` for a point pad,
+            ``[[a, b], [b, a]]`` for a pair (``b = 0`` exactly at the default inertia).
+        """
+        omega = np.asarray(omega, dtype=float)
+        constants = self.support_constants()
+        heave = _evaluate(omega, constants)
+        if self.pad.springs == 1:
+            return heave[..., None, None]
+        other = np.zeros_like(heave)
+        if constants[7] != constants[6]:  # a pitch of its own
+            other = 0.5 * (heave - _evaluate(omega, constants, pitch_stiffness_of))
+            heave = heave - other
+        return np.stack([heave, other, other, heave], axis=-1).reshape(omega.shape + (2, 2))
+
     def to_dict(self) -> dict:
         """Plain-data form (for TOML and cache keys), every field written.
 
@@ -653,9 +752,10 @@ class Track(TomlForm):
         the pad's length, also after the length is edited in the file.  A zero pad loss factor,
         the absent table of a pad with a constant stiffness and the absent sleeper and ballast
         of a rigid base are left out (TOML has no ``None``), so a slab track reads and writes as
-        it always has.  A ballast's loss factor is always written but may be left out of a file
-        (it is then 0, as a pad's).  A measured pad's table is the sub-table ``pad.table`` of
-        three equally long lists, ``frequency_hz``, ``storage_stiffness`` and ``loss_factor``.
+        it always has; so is a sleeper's rotational inertia unless it was given.  A ballast's
+        loss factor is always written but may be left out of a file (it is then 0, as a pad's).
+        A measured pad's table is the sub-table ``pad.table`` of three equally long lists,
+        ``frequency_hz``, ``storage_stiffness`` and ``loss_factor``.
 
         Returns
         -------
@@ -673,6 +773,8 @@ class Track(TomlForm):
         for name in ("sleeper", "ballast"):
             if out[name] is None:
                 del out[name]
+        if "sleeper" in out and out["sleeper"]["rotational_inertia"] is None:
+            del out["sleeper"]["rotational_inertia"]
         return out
 
     @classmethod
@@ -711,7 +813,8 @@ class Track(TomlForm):
             pad.setdefault("damping", 0.0)
         sleeper = ballast = None
         if "sleeper" in data:
-            sleeper = Sleeper(**table_fields("Track.sleeper", data["sleeper"], _names(Sleeper)))
+            sleeper = Sleeper(**table_fields("Track.sleeper", data["sleeper"], ("mass",),
+                                             ("rotational_inertia",)))
         if "ballast" in data:
             ballast = Ballast(**table_fields("Track.ballast", data["ballast"],
                                              ("stiffness", "damping"), ("loss_factor",)))
