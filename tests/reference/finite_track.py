@@ -203,6 +203,8 @@ class FiniteTrack:
             self.ms = float(sleeper.mass)
             self.kb, self.cb = float(ballast.stiffness), float(ballast.damping)
             self.eta_b = float(ballast.loss_factor)
+            inertia = getattr(sleeper, "rotational_inertia", None)
+            self.inertia = None if inertia is None else float(inertia)
         if self.nsprings == 1:
             offsets = np.array([0.0])
         else:
@@ -335,8 +337,9 @@ class FiniteTrack:
 
     def sleeper_blocks(self, omega):
         """One sleeper: ``(ties, own)``, the rows ``ties[q]`` that give the displacement of the
-        sleeper below spring ``q`` from its DOFs (heave, and pitch under a pair), and its
-        dynamic stiffness ``own`` on those DOFs with the pads' share included."""
+        sleeper below spring ``q`` from its DOFs (heave, and pitch under a pair, with the
+        sleeper's ``rotational_inertia`` J or m_s d^2/4), and its dynamic stiffness ``own`` on
+        those DOFs with the pads' share included."""
         s = self.support(omega)
         if self.nsprings == 1:
             ties = np.ones((1, 1))
@@ -344,7 +347,10 @@ class FiniteTrack:
         else:
             ties = np.stack([np.ones(2), self.offsets], axis=1)
             arm = (0.5 * (self.offsets[1] - self.offsets[0])) ** 2  # d^2/4
-            body = np.diag([self.ground(omega), arm * self.ground(omega)])
+            pitch = arm * self.ground(omega)
+            if self.inertia is not None:  # D_t = k_b~ d^2/4 - J w^2
+                pitch = arm * (self.ground(omega) + self.ms * omega**2) - self.inertia * omega**2
+            body = np.diag([self.ground(omega), pitch])
         return ties, body + s * ties.T @ ties
 
     def smeared_support(self, omega):

@@ -3,7 +3,10 @@
 Between springs the rail obeys the homogeneous Timoshenko equations, written for the state
 ``y = (w, w', psi, psi')`` as ``y' = C(omega) y``; a segment of length ``l`` transfers the state
 by ``expm(C*l)``.  A spring of complex stiffness ``s`` at ``x_s`` makes the shear force jump,
-``w'`` by ``+s*w/kGA``; a unit downward force makes ``w'`` jump by ``-1/kGA``.  The product over
+``w'`` by ``+s*w/kGA``; a unit downward force makes ``w'`` jump by ``-1/kGA``.  Under a sleeper
+that pitches with an inertia of its own the pair's support is a matrix (the force at one spring
+depends on the deflection at both) and the pair is crossed jointly
+(:meth:`FloquetTrack.pitching_field`).  The product over
 one bay is the cell transfer matrix; its eigenvalues ``mu`` (pairs ``mu, 1/mu``) are the Floquet
 multipliers, and with pad damping exactly two have ``|mu| < 1``.  The response to a point force
 in a cell is the unique combination of waves decaying away from that cell on either side.
@@ -70,7 +73,15 @@ class FloquetTrack:
         # Spring positions within the cell [-L/2, L/2), measured from its left edge.
         self.springs = np.sort(track.pad.offsets) + 0.5 * L
         self.s = track.support_stiffness(omega)
-        self.cell = self.propagate(np.broadcast_to(np.eye(4), omega.shape + (4, 4)), 0.0, L)
+        support = track.support_matrix(omega)
+        # A sleeper pitching with an inertia of its own couples the pair (S not diagonal).
+        self.pair_same, self.pair_coupling = support[..., 0, 0], support[..., 0, -1]
+        self.pitching = bool(np.any(self.pair_coupling != 0.0))
+        identity = np.broadcast_to(np.eye(4), omega.shape + (4, 4))
+        if self.pitching:
+            self.cell = self.pitching_field(identity, L)
+        else:
+            self.cell = self.propagate(identity, 0.0, L)
         mu, vec = np.linalg.eig(self.cell)
         order = np.argsort(np.abs(mu), axis=-1)
         mu = np.take_along_axis(mu, order, axis=-1)
@@ -113,6 +124,40 @@ class FloquetTrack:
             here = to
         return self.segment(stop - here) @ y
 
+    def pitching_field(self, y0, x: float, load: tuple[float, np.ndarray] | None = None):
+        """Return the state at ``x`` (m from the cell's left edge) in a cell with a coupled pair.
+
+        With the support matrix ``S = [[a, b], [b, a]]`` the force at one spring depends on the
+        rail's deflection at both, so the pair is crossed jointly: by superposition, the state
+        is the transfer of ``y0`` (``(..., 4, k)`` at the left edge), of the ``load`` (its
+        position and its jump of the state, ``(..., 4, 1)``) and of the two springs' jumps of
+        ``w'``, ``J = S u/kGA``; the deflections ``u`` at the springs include the first
+        spring's own jump at the second, which leaves a 2x2 lower-triangular solve per
+        frequency.  Springs before ``x`` act (a spring exactly at ``x`` does not) and a load at
+        or before it, wherever both are in the cell (a load between the springs included).
+        """
+        first, second = self.springs
+        same, coupling = self.pair_same, self.pair_coupling
+
+        def transfer(at: float):
+            """Return the state at ``at`` carried from ``y0`` and the load."""
+            y = self.segment(at) @ y0
+            if load is not None and at >= load[0]:
+                y = y + self.segment(at - load[0]) @ load[1]
+            return y
+
+        u0 = transfer(first)[..., 0, :]
+        u1 = transfer(second)[..., 0, :]
+        reach = self.segment(second - first)[..., 0, 1, None]  # u1 per unit jump at the first
+        jump0 = (same[:, None] * u0 + coupling[:, None] * u1) / (
+            self.kGA - coupling[:, None] * reach)
+        jump1 = (coupling[:, None] * u0 + same[:, None] * (u1 + reach * jump0)) / self.kGA
+        y = transfer(x)
+        for xs, jump in ((first, jump0), (second, jump1)):
+            if xs < x:
+                y = y + self.segment(x - xs)[..., :, 1, None] * jump[..., None, :]
+        return y
+
     def receptance(self, x, xi) -> np.ndarray:
         """Displacement at ``x`` per unit force at ``xi`` (m/N) per frequency; scalar positions."""
         L = self.track.sleeper_spacing
@@ -124,7 +169,10 @@ class FloquetTrack:
         x_c = x_rel - n_resp * L
         jump = np.zeros(self.omega.shape + (4, 1), dtype=complex)
         jump[..., 1, 0] = -1.0 / self.kGA
-        rhs = self.propagate(jump, xi_c, L)[..., 0]
+        if self.pitching:
+            rhs = self.pitching_field(np.zeros_like(jump), L, (xi_c, jump))[..., 0]
+        else:
+            rhs = self.propagate(jump, xi_c, L)[..., 0]
         lhs = np.concatenate(
             [self.vec_right, -self.vec_left @ _diag(self.mu_left)], axis=-1
         )  # cell @ vec_left = vec_left @ diag(mu_left)
@@ -134,7 +182,9 @@ class FloquetTrack:
             y0 = self.vec_right @ (beta * self.mu_right ** (n_resp - 1))[..., None]
         else:
             y0 = self.vec_left @ (alpha * self.mu_left**n_resp)[..., None]
-        if n_resp == 0 and x_c >= xi_c:
+        if self.pitching:
+            y = self.pitching_field(y0, x_c, (xi_c, jump) if n_resp == 0 else None)
+        elif n_resp == 0 and x_c >= xi_c:
             # Inside the loaded cell, beyond the load: start from the load with its jump.
             y_at_load = self.propagate(self.vec_left @ alpha[..., None], 0.0, xi_c) + jump
             y = self.propagate(y_at_load, xi_c, x_c)
