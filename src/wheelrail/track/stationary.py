@@ -75,8 +75,8 @@ class FloquetTrack:
         self.s = track.support_stiffness(omega)
         support = track.support_matrix(omega)
         # A sleeper pitching with an inertia of its own couples the pair (S not diagonal).
-        self.pair_same, self.pair_coupling = support[..., 0, 0], support[..., 0, -1]
-        self.pitching = bool(np.any(self.pair_coupling != 0.0))
+        self.pair_same, self.pair_coupling = support[..., 0, 0], support[..., -1, 0]
+        self.pitching = len(self.springs) == 2 and bool(np.any(self.pair_coupling != 0.0))
         identity = np.broadcast_to(np.eye(4), omega.shape + (4, 4))
         if self.pitching:
             self.cell = self.pitching_field(identity, L)
