@@ -208,7 +208,9 @@ def _decay_rate(track: Track, omega: np.ndarray) -> np.ndarray:
     EI = track.rail.bending_stiffness
     w = np.maximum(np.abs(omega), 1e-2)
     k, _ = wave_amplitudes(track.rail, w)
-    pads = np.abs(track.support_stiffness(w)) * len(track.pad.offsets) / track.sleeper_spacing
+    # The larger of heave and pitch per spring is at most a row sum of |S|.
+    per_spring = np.abs(track.support_matrix(w)).sum(axis=-1).max(axis=-1)
+    pads = per_spring * len(track.pad.offsets) / track.sleeper_spacing
     return np.maximum(np.abs(k.imag).max(axis=-1), (pads / (4.0 * EI)) ** 0.25)
 
 
