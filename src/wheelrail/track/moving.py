@@ -273,7 +273,7 @@ def _integrand(Om, kap, shift, e, params, cos_e, sin_e, j0, re, im):
     ``(y'_0 + y'_1)*cos + i*(y'_0 - y'_1)*sin`` of the first spring's phase (``cos_e``, ``sin_e``);
     ``shift[j] = 2*pi*j/L``.  The harmonic loop is in real arithmetic so that it vectorises.
     """
-    EI, kGA, rhoA, rhoI, L, c, tail, b_reg = params[:8]
+    EI, kGA, rhoA, rhoI, L, c = params[:6]
     P = len(e)
     # Every factor at the same (regularised) frequency.
     w = regular_omega(Om - kap * c)
@@ -292,22 +292,7 @@ def _integrand(Om, kap, shift, e, params, cos_e, sin_e, j0, re, im):
         inv_det = reciprocal(a00 * a00 - (s * sm) * (s * sd))
         uy0 = (a00 - s * sm * v0_sq.conjugate()) * inv_det
         uy1 = (a00 - s * sd * v0_sq) * inv_det
-    x = uy0 + uy1
-    shear_part = EI * kap * kap + kGA - rhoI * w2
-    inv_hk = ((kGA * kap * kap - rhoA * w2) * shear_part - kGA * kGA * kap * kap) / shear_part
-    inv_d = reciprocal(inv_hk + s * x / L)
-    scale = -s * inv_d / L
-    even = scale * (uy0 + uy1)
-    odd = scale * 1j * (uy0 - uy1)
-    er, ei, o_r, oi = even.real, even.imag, odd.real, odd.imag
-    for jj in range(len(shift)):
-        beta = kap - shift[jj]
-        hb = receptance_scalar(beta * beta, w2, EI, kGA, rhoA, rhoI)
-        re[jj] = hb * (er * cos_e[jj] + o_r * sin_e[jj])
-        im[jj] = hb * (ei * cos_e[jj] + oi * sin_e[jj])
-    free = inv_d - tail / (kap * kap + b_reg * b_reg)
-    re[j0] = free.real
-    im[j0] = free.imag
+    _harmonic_terms(kap, w2, s * uy0, s * uy1, shift, params, cos_e, sin_e, j0, re, im)
 
 
 @numba.njit(cache=True, nogil=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
@@ -317,11 +302,11 @@ def _pitching_integrand(Om, kap, shift, e, params, cos_e, sin_e, j0, re, im):
     The support is then the matrix ``S = [[a, b], [b, a]]``, ``a, b = (s_h +- s_r)/2`` (the
     module docstring of :mod:`wheelrail.track.params`), and Sherman-Morrison with ``S`` in
     place of ``s I``: ``z = (I + S A')^-1 S v`` replaces ``s*y'`` and ``X = v^H z`` replaces
-    ``s*x``, so that ``D = 1/H(kappa) + X/L`` and ``T_j = H(beta) (u_j . z)/(L D)``.  A
-    function of its own, not a branch in :func:`_integrand`: under the fast-math flags any
-    change there moves the default track's numbers by rounding.
+    ``s*x``, so that ``D = 1/H(kappa) + X/L`` and ``T_j = H(beta) (u_j . z)/(L D)``
+    (:func:`_harmonic_terms`, shared with :func:`_integrand`).  A function of its own rather
+    than a branch there, so that a track without its own pitch inertia pays nothing for it.
     """
-    EI, kGA, rhoA, rhoI, L, c, tail, b_reg = params[:8]
+    EI, kGA, rhoA, rhoI, L, c = params[:6]
     w = regular_omega(Om - kap * c)
     w2 = w * w
     s_h = support_stiffness_of(w, params[8:])
@@ -338,12 +323,24 @@ def _pitching_integrand(Om, kap, shift, e, params, cos_e, sin_e, j0, re, im):
     v1_sq = v0_sq.conjugate()
     uz0 = (m11 * (a + b * v1_sq) - m01 * (b + a * v1_sq)) * inv_det
     uz1 = (m00 * (a + b * v0_sq) - m10 * (b + a * v0_sq)) * inv_det
+    _harmonic_terms(kap, w2, uz0, uz1, shift, params, cos_e, sin_e, j0, re, im)
+
+
+@numba.njit(cache=True, nogil=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+def _harmonic_terms(kap, w2, z0, z1, shift, params, cos_e, sin_e, j0, re, im):
+    """Write every harmonic's integrand from the support-weighted solution at the springs.
+
+    ``z_p = conj(v_p) (S y')_p`` (``s*y'_p`` under a scalar support): then ``X = z_0 + z_1``,
+    ``D = 1/H(kappa) + X/L``, the free term minus ``T_0`` is ``1/D`` and
+    ``T_j = H(beta) (u_j . z)/(L D)``, in the real arithmetic of :func:`_integrand`.
+    """
+    EI, kGA, rhoA, rhoI, L, c, tail, b_reg = params[:8]
     shear_part = EI * kap * kap + kGA - rhoI * w2
     inv_hk = ((kGA * kap * kap - rhoA * w2) * shear_part - kGA * kGA * kap * kap) / shear_part
-    inv_d = reciprocal(inv_hk + (uz0 + uz1) / L)
+    inv_d = reciprocal(inv_hk + (z0 + z1) / L)
     scale = -inv_d / L
-    even = scale * (uz0 + uz1)
-    odd = scale * 1j * (uz0 - uz1)
+    even = scale * (z0 + z1)
+    odd = scale * 1j * (z0 - z1)
     er, ei, o_r, oi = even.real, even.imag, odd.real, odd.imag
     for jj in range(len(shift)):
         beta = kap - shift[jj]
