@@ -7,7 +7,7 @@ import numpy as np
 from .. import paper
 from .._validate import finite_array, integer, non_negative
 from .greens import RailGreensFunction, rail_greens_function
-from .moving import moving_harmonics
+from .moving import load_phases, moving_harmonics
 from .params import Track
 from .stationary import stationary_receptance
 
@@ -83,8 +83,6 @@ def track_receptance(
     else:
         offsets, which = np.unique(x.ravel(), return_inverse=True)
         q = moving_harmonics(track, speed, omega, offsets, harmonics)
-        js = np.arange(-harmonics, harmonics + 1)
-        for k, (p_k, i) in enumerate(zip(p.ravel(), which, strict=True)):
-            # Q(x', p) = sum_j exp(-2*pi*i*j*p/L) Q_j(x'), as moving_receptance
-            out[:, k] = q[..., i] @ np.exp(-2j * np.pi * js * p_k / track.sleeper_spacing)
+        phases = load_phases(harmonics, p.ravel(), track.sleeper_spacing)
+        out[:] = np.einsum("fjk,kj->fk", q[:, :, which], phases)
     return out.reshape(freq.shape + p.shape)

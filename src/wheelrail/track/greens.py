@@ -48,6 +48,7 @@ from .moving import (
     check_frequency,
     check_speed,
     harmonics_and_evaluations,
+    load_phases,
     whole_number,
 )
 from .params import Track
@@ -122,8 +123,8 @@ class RailGreensFunction:
 
     def phases(self, load_position) -> np.ndarray:
         """``exp(-2*pi*i*j*p/L)`` for every harmonic, shape ``p.shape + (n_harmonics,)``."""
-        p = finite_array("load_position", load_position, "m")[..., None]
-        return np.exp(-2j * np.pi * self.js * p / self.track.sleeper_spacing)
+        p = finite_array("load_position", load_position, "m")
+        return load_phases(self.harmonics, p, self.track.sleeper_spacing)
 
     def harmonic(self, offset: float, tau) -> np.ndarray:
         """``g_j(x', tau)``, shape ``tau.shape + (n_harmonics,)``; 0 for tau < 0."""

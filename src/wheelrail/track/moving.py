@@ -491,5 +491,14 @@ def moving_receptance(track: Track, speed: float, omega, offset: float, load_pos
                       harmonics: int = 15, quadrature: Quadrature | None = None) -> np.ndarray:
     """``Q(x', p, Omega) = sum_j exp(-2*pi*i*j*p/L) Q_j(x', Omega)`` (m/N), one ``x'`` and ``p``."""
     q = moving_harmonics(track, speed, omega, (offset,), harmonics, quadrature)[..., 0]
+    return q @ load_phases(harmonics, load_position, track.sleeper_spacing)
+
+
+def load_phases(harmonics: int, load_position, spacing: float) -> np.ndarray:
+    """Return ``exp(-2*pi*i*j*p/L)`` for ``j = -harmonics..harmonics``.
+
+    The factors that combine the harmonics ``Q_j`` (or ``g_j``) into the response to a load at
+    ``p = load_position`` (m from a sleeper, any shape); shape ``p.shape + (2*harmonics + 1,)``.
+    """
     js = np.arange(-harmonics, harmonics + 1)
-    return q @ np.exp(-2j * np.pi * js * load_position / track.sleeper_spacing)
+    return np.exp(-2j * np.pi * js * np.asarray(load_position, dtype=float)[..., None] / spacing)
