@@ -72,10 +72,10 @@ class FloquetTrack:
             good[:, None, None], vec, np.eye(4))), 0.0)
         # Spring positions within the cell [-L/2, L/2), measured from its left edge.
         self.springs = np.sort(track.pad.offsets) + 0.5 * L
-        self.s = track.support_stiffness(omega)
         support = track.support_matrix(omega)
-        # A sleeper pitching with an inertia of its own couples the pair (S not diagonal).
-        self.pair_same, self.pair_coupling = support[..., 0, 0], support[..., -1, 0]
+        # Each spring's own support; a sleeper pitching with an inertia of its own also couples
+        # the pair (S not diagonal).
+        self.s, self.pair_coupling = support[..., 0, 0], support[..., -1, 0]
         self.pitching = len(self.springs) == 2 and bool(np.any(self.pair_coupling != 0.0))
         identity = np.broadcast_to(np.eye(4), omega.shape + (4, 4))
         if self.pitching:
@@ -137,7 +137,7 @@ class FloquetTrack:
         or before it, wherever both are in the cell (a load between the springs included).
         """
         first, second = self.springs
-        same, coupling = self.pair_same, self.pair_coupling
+        same, coupling = self.s, self.pair_coupling
 
         def transfer(at: float):
             """Return the state at ``at`` carried from ``y0`` and the load."""
