@@ -23,7 +23,14 @@ import numpy as np
 from _timing import clock
 
 import wheelrail as wr
-from wheelrail.track.greens import _shear_step, _step_spectrum, _wrap_around
+from wheelrail.track.greens import (
+    _bands,
+    _decay,
+    _edge_window,
+    _shear_step,
+    _step_spectrum,
+    _transform_to_time,
+)
 from wheelrail.track.moving import harmonics_and_evaluations
 
 SPEED = 400 / 3.6
@@ -80,7 +87,7 @@ gf = wr.rail_greens_function(track, speed={speed}, offsets={offsets}, df_hz={df}
                              harmonics={harmonics})
 wall, cpu = time.perf_counter() - t, time.process_time() - c
 print(json.dumps(dict(wall=wall, cpu=cpu, evaluations=gf.evaluations,
-                      computed_df=gf.computed_df_hz, g_mb=gf.g.nbytes / 1e6, rss_mb=peak_mb(),
+                      band_df=gf.band_df_hz, g_mb=gf.g.nbytes / 1e6, rss_mb=peak_mb(),
                       imported_mb=imported_mb, loaded_mb=loaded_mb)))
 """
 
@@ -121,24 +128,34 @@ def main(quick: bool) -> None:
           lambda: wr.track_receptance(track, freq))
     df = 4.0 if quick else 0.5
     n = int(4000.0 / df) + 1
-    q, ev = clock(f"Q_j by quadrature at all {n} frequencies (df = {df} Hz), 31 j, 3 offsets",
+    q, ev = clock(f"Q_j at all {n} frequencies (df = {df} Hz: no coarse grids), 31 j, 3 offsets",
                   lambda: harmonics_and_evaluations(track, SPEED, 2 * np.pi * np.arange(n) * df,
                                                     (0.0, 2.5, -2.5), 15))
     print(f"  {ev.sum():.3g} integrand evaluations, {ev.mean():.0f} per frequency")
 
-    # The decay criterion: wrap-around of the time functions on each candidate grid (with the
-    # shear-wave step split off the coincident-point response, as the build does).
-    q[:, 15, 0] -= _step_spectrum(_shear_step(track), np.arange(n) * df)
-    print("wrap-around of Q_j's time functions (of the peak) on the grid df*2^k, from that table:")
-    for step in (1, 2, 4, 8, 16):
-        if step * df <= 16.0:
-            print(f"  {step * df:5.1f} Hz: {_wrap_around(q[::step], step * df, 4000.0)[0]:.2e}")
+    # The decay criterion: wrap-around of each frequency window's time functions (with the
+    # shear-wave step split off the coincident-point response, as the build does), relative to
+    # the peak of the whole response, on each candidate grid.
+    freq = np.arange(n) * df
+    q[:, 15, 0] -= _step_spectrum(_shear_step(track), freq)
+    edge = _edge_window(freq, 4000.0)
+    peak = np.abs(_transform_to_time(q * edge[:, None, None])).max()
+    steps = [k for k in (1, 2, 4, 8, 16, 32) if k * df <= 16.0]
+    print("wrap-around of each window's share of Q_j (of the peak of G^R) on the grid df*2^k "
+          "(build's tolerance 2e-6):")
+    print("  window centre Hz " + "".join(f"{k * df:7.1f} Hz" for k in steps))
+    windows = _bands(freq, 4000.0) * edge
+    for centre, w in zip(np.linspace(0.0, 4000.0, len(windows)), windows, strict=True):
+        levels = [_decay(_transform_to_time((q * w[:, None, None])[::k]))[0] / peak
+                  for k in steps]
+        print(f"  {centre:16.0f} " + "".join(f"{v:10.1e}" for v in levels))
 
     base = cold_build(df, 15, (0.0, 2.5, -2.5))
     print(f"G^R cold, 4 kHz, df = {df} Hz, j = -15..15, offsets 0 and +-2.5 m: wall "
-          f"{base['wall']:.2f} s, CPU {base['cpu']:.2f} s; {base['evaluations']:.3g} evaluations "
-          f"on a {base['computed_df']} Hz grid, {1e6 * base['cpu'] / base['evaluations']:.2f} "
-          f"CPU-us per evaluation")
+          f"{base['wall']:.2f} s, CPU {base['cpu']:.2f} s (target < 3 s wall); "
+          f"{base['evaluations']:.3g} evaluations, "
+          f"{1e6 * base['cpu'] / base['evaluations']:.2f} CPU-us per evaluation; quadrature "
+          f"steps per window (Hz): {' '.join(f'{x:g}' for x in base['band_df'])}")
     print(f"  peak memory {base['rss_mb']:.0f} MB: {base['imported_mb']:.0f} MB after `import "
           f"wheelrail`, {base['loaded_mb']:.0f} MB with the compiled kernels loaded, the build "
           f"{base['rss_mb'] - base['loaded_mb']:.0f} MB above that (table "
@@ -146,19 +163,21 @@ def main(quick: bool) -> None:
 
     ballasted = cold_build(df, 15, (0.0, 2.5, -2.5), track="ballasted")
     print(f"G^R cold, the same for Track.ballasted(): wall {ballasted['wall']:.2f} s, CPU "
-          f"{ballasted['cpu']:.2f} s; {ballasted['evaluations']:.3g} evaluations on a "
-          f"{ballasted['computed_df']} Hz grid; CPU {ballasted['cpu'] / base['cpu']:.2f} x the "
+          f"{ballasted['cpu']:.2f} s; {ballasted['evaluations']:.3g} evaluations; CPU "
+          f"{ballasted['cpu'] / base['cpu']:.2f} x the "
           f"slab track's (target <= 1.5), evaluations "
           f"{ballasted['evaluations'] / base['evaluations']:.2f} x")
 
-    print("scaling of the cold G^R (wall s, CPU s, evaluations, computed grid Hz):")
+    print("scaling of the cold G^R (wall s, CPU s, evaluations, finest and coarsest "
+          "quadrature step Hz):")
     rows = [(d, 15, (0.0, 2.5, -2.5)) for d in ((4.0, 8.0) if quick else (0.5, 1.0, 2.0, 4.0))]
     rows += [(df, j, (0.0, 2.5, -2.5)) for j in (5, 10)]
     rows += [(df, 15, offsets_of(k)) for k in ((1, 3) if quick else (1, 3, 8))]
     for d, j, offs in rows:
         r = cold_build(d, j, offs)
         print(f"  df {d:4.1f} Hz, J {j:2d}, {len(offs):2d} offsets (max {max(offs):4.1f} m): "
-              f"{r['wall']:7.2f} {r['cpu']:7.2f} {r['evaluations']:10.3g} {r['computed_df']:5.1f}")
+              f"{r['wall']:7.2f} {r['cpu']:7.2f} {r['evaluations']:10.3g} {min(r['band_df']):5.1f} "
+              f"{max(r['band_df']):5.1f}")
 
 
 if __name__ == "__main__":

@@ -7,7 +7,14 @@ import pytest
 
 import wheelrail as wr
 from wheelrail.post.figures import local_peaks, sharp_features
-from wheelrail.track.greens import _time_table, moving_point_impulse_response
+from wheelrail.track.greens import (
+    _WRAP_LEVEL,
+    _bands,
+    _smooth_step,
+    _time_table,
+    moving_point_impulse_response,
+)
+from wheelrail.track.moving import harmonics_and_evaluations
 
 TRACK = wr.Track.paper()
 C400 = 400 / 3.6
@@ -93,6 +100,42 @@ def test_bad_evaluations_are_refused(coarse):
     with pytest.raises(ValueError, match="cannot resolve"):
         coarse.check_time_step(1e-3)
     assert coarse.check_time_step(1e-4) == 1e-4
+
+
+def test_frequency_windows_add_up_to_one_and_end_smoothly():
+    x = np.linspace(-0.5, 1.5, 2001)
+    step = _smooth_step(x)
+    assert np.array_equal(step[x <= 0], np.zeros(np.count_nonzero(x <= 0)))
+    assert np.array_equal(step[x >= 1], np.ones(np.count_nonzero(x >= 1)))
+    assert np.allclose(step + _smooth_step(1.0 - x), 1.0, atol=1e-15)
+    # S'(x) = 140 x^3 (1 - x)^3: the first three derivatives vanish at both ends
+    inside = np.linspace(0.0, 1.0, 10001)
+    slope = np.gradient(_smooth_step(inside), inside)
+    assert np.allclose(slope[1:-1], (140 * inside**3 * (1 - inside) ** 3)[1:-1], atol=1e-6)
+    freq = np.arange(0.0, 4000.0 + 1e-9, 0.5)
+    windows = _bands(freq, 4000.0)
+    assert windows.shape == (9, len(freq))  # centred on 0, 500, ..., 4000 Hz
+    assert np.allclose(windows.sum(axis=0), 1.0, atol=1e-14)
+    assert windows.min() >= 0.0
+
+
+def test_each_window_takes_the_step_its_decay_allows_and_padding_is_exact():
+    # The long-ringing rail-on-pad and pinned-pinned vibrations (below about 1.5 kHz) need the
+    # finest grid; the windows above take coarser ones.  The Q_j zero padding fills in agree
+    # with direct quadrature at those frequencies within about 5-15 times the tolerated
+    # wrap-around, relative to the driving-point peak.
+    gf = wr.rail_greens_function(TRACK, speed=C400, offsets=(0.0, 2.5), f_max_hz=4000.0,
+                                 df_hz=2.0, harmonics=4)
+    steps = np.array(gf.band_df_hz)
+    assert steps[1:3].max() == 2.0 and steps[4:].min() >= 8.0
+    assert gf.computed_df_hz == 2.0
+    index = np.arange(3, 1975, 7)  # every 14 Hz, mostly off the coarse grids
+    direct = harmonics_and_evaluations(TRACK, C400, 2 * np.pi * gf.freq_hz[index], (0.0, 2.5),
+                                       4)[0]
+    peak = np.abs(gf.q[:, 4, 0]).max()
+    err = np.abs(gf.q[index] - direct).max() / peak
+    print(f"padded vs direct Q_j: {err:.2e} of the driving-point peak")
+    assert err < 15 * _WRAP_LEVEL
 
 
 def _taper(f, start, stop):

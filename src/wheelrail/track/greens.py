@@ -21,12 +21,17 @@ the top 5 % (``taper``); what leaks to ``tau < 0`` is recorded in
 :attr:`RailGreensFunction.noncausal`, and :meth:`RailGreensFunction.__call__` returns the causal
 model's zero there.
 
-Cost.  ``G^R`` decays through the pad damping long before ``1/(2*df)`` at the paper's 0.5 Hz, so
-the ``Q_j`` are computed by quadrature only on the coarsest grid ``df*2^k`` (at most 16 Hz) whose
-time functions have decayed to ``_WRAP_LEVEL`` of their peak before they wrap around; the
-``Q_j`` on the ``df`` grid then follow by zero padding those time functions, and the top 50 Hz
-of the band (where the window that makes this exact is not 1) are computed directly.  A
-``df_hz`` so coarse that the response wraps around at more than 0.1 % of its peak is refused.
+Cost.  ``G^R`` decays through the pad damping long before ``1/(2*df)`` at the paper's 0.5 Hz,
+and the faster the higher the frequency (the rail-on-pad and pinned-pinned vibrations below
+about 1.5 kHz ring longest).  So the band is cut into overlapping windows of about 500 Hz that
+add up to 1 (bells made of a smooth step, whose time functions end quickly), and each window's
+share of the ``Q_j`` is computed by quadrature only on the coarsest grid ``df*2^k`` (at most
+16 Hz) whose time functions have decayed to ``_WRAP_LEVEL`` of the peak of ``G^R`` before they
+wrap around; the ``Q_j`` on the ``df`` grid then follow by zero padding those time functions,
+and the top 50 Hz of the band (where the window that makes this exact is not 1) are computed
+directly.  At the paper's resolution the windows below 1.5 kHz take 2-4 Hz, those above 8-16 Hz
+(:attr:`RailGreensFunction.band_df_hz`).  A ``df_hz`` so coarse that the response wraps around
+at more than 0.1 % of its peak is refused.
 
 Second route (:func:`moving_point_impulse_response`): an impulse has no duration, so
 ``G^R(x', p, tau) = g_stat(x = p + x', xi = p - c*tau, tau)``, the stationary impulse response
@@ -54,12 +59,17 @@ from .moving import (
 from .params import Track
 from .stationary import FloquetTrack
 
-_SCHEMA = 4  # bump when the meaning or layout of the cached table changes
-# Tolerated wrap-around of the coarse-grid time functions, of their peak: the error it leaves in
-# Q_j is about 10-15 times this, relative to the driving-point peak (benchmarks/bench_track.py).
+_SCHEMA = 5  # bump when the meaning or layout of the cached table changes
+# Tolerated wrap-around of each window's coarse-grid time functions, of the peak of G^R: the
+# error it leaves in Q_j is at most about 5-15 times this, relative to the driving-point peak
+# (benchmarks/bench_track.py, tests/test_track_greens.py).
 _WRAP_LEVEL = 2e-6
+# A window whose wrap-around is within this of the peak, and that halving its step does not halve,
+# is taken as decayed down to the quadrature's scatter (see _spectrum).
+_NOISE_LEVEL = 10 * _WRAP_LEVEL
 _COARSEST_HZ = 16.0  # coarsest frequency step tried first
 _EDGE_BAND = 50.0  # Hz below f_max where Q_j is computed on the fine grid directly
+_BAND_HZ = 500.0  # about the spacing of the frequency windows that choose their own step
 # Wrap-around at the requested df_hz beyond which G^R is refused (mostly aliased response).
 _LEAKAGE_BOUND = 1e-3
 _MOST_PROBED = 4096  # frequencies computed at most to find a step that would do
@@ -93,7 +103,8 @@ class RailGreensFunction:
     q: np.ndarray = field(repr=False)  # (n_freq, n_harmonics, n_offsets) complex, f = k*df >= 0
     noncausal: np.ndarray = field(repr=False)  # per offset: max|G(tau < 0)| / max|G(tau >= 0)|
     evaluations: int = 0  # wavenumber-integrand evaluations the table took to build
-    computed_df_hz: float = 0.0  # frequency step of the Q_j computed by quadrature, Hz
+    # frequency step of the quadrature in each window of the band (Hz; see rail_greens_function)
+    band_df_hz: tuple[float, ...] = ()
 
     @property
     def tau_max(self) -> float:
@@ -104,6 +115,11 @@ class RailGreensFunction:
     def js(self) -> np.ndarray:
         """The harmonic indices ``j``."""
         return np.arange(-self.harmonics, self.harmonics + 1)
+
+    @property
+    def computed_df_hz(self) -> float:
+        """Finest frequency step at which the ``Q_j`` were computed by quadrature, Hz."""
+        return min(self.band_df_hz)
 
     @property
     def freq_hz(self) -> np.ndarray:
@@ -203,9 +219,11 @@ def rail_greens_function(
 
     Notes
     -----
-    The ``Q_j`` are computed by quadrature on the coarsest frequency grid ``df_hz*2^k`` on which
-    the response has decayed before it wraps around, and carried to ``df_hz`` exactly by zero
-    padding in time (see :attr:`RailGreensFunction.computed_df_hz`).
+    The band is split into overlapping windows of about 500 Hz that add up to 1; each window's
+    share of the ``Q_j`` is computed by quadrature on the coarsest frequency grid ``df_hz*2^k``
+    on which its response has decayed before it wraps around, and carried to ``df_hz`` exactly
+    by zero padding in time (see :attr:`RailGreensFunction.band_df_hz`): the lightly damped
+    vibrations below about 1.5 kHz ring longest and need the finest grid.
     """
     if not isinstance(track, Track):
         raise ValueError(f"track must be a wheelrail.Track, got {type(track).__name__}")
@@ -263,12 +281,12 @@ def rail_greens_function(
         step = _shear_step(track)
         at_load = [i for i, x in enumerate(offsets) if x == 0.0]
         j0 = harmonics
-        q, evaluations, computed_df = _spectrum(track, speed, offsets, f_max_hz, df_hz,
+        q, evaluations, band_df = _spectrum(track, speed, offsets, f_max_hz, df_hz,
                                                 harmonics, quad, step, at_load)
         g, noncausal = _time_table(q, f_max_hz, df_hz, taper, oversample,
                                    track.sleeper_spacing, step, at_load, j0)
         return {"q": q, "g": g, "noncausal": noncausal, "evaluations": evaluations,
-                "computed_df_hz": computed_df}
+                "band_df_hz": band_df}
 
     table = cache.cached_arrays("rail-greens", inputs, compute)
     return RailGreensFunction(
@@ -283,7 +301,7 @@ def rail_greens_function(
         q=table["q"],
         noncausal=table["noncausal"],
         evaluations=int(table["evaluations"]),
-        computed_df_hz=float(table["computed_df_hz"]),
+        band_df_hz=tuple(float(x) for x in table["band_df_hz"]),
     )
 
 
@@ -295,14 +313,18 @@ def _step_spectrum(step: float, freq: np.ndarray) -> np.ndarray:
 def _spectrum(track, speed, offsets, f_max, df, harmonics, quad, step, at_load):
     """Compute ``Q_j(x', k*df)`` for ``0 <= k*df <= f_max``.
 
-    Returns the table, the integrand evaluations it took and the frequency step at which the
-    quadrature was actually done.
+    Returns the table, the integrand evaluations it took and the quadrature's frequency step in
+    each band (:func:`_bands`).
     ``G^R`` decays (through the pad damping) long before the ``1/(2*df)`` a fine ``df`` holds, so
-    the spectrum is oversampled.  Quadrature is done on the coarsest grid ``df*2^k`` whose time
-    functions have decayed to ``_WRAP_LEVEL`` of their peak before they wrap around (measured, one
-    grid at a time, halving the step and reusing every frequency already done); the fine grid
-    then follows exactly by zero padding in time, except in the top ``_EDGE_BAND`` of the band,
-    computed directly (there a smooth window makes the transform blind to the band edge).
+    the spectrum is oversampled, and the more so the higher the frequency: the lightly damped
+    rail-on-pad and pinned-pinned vibrations below about 1.5 kHz ring longest.  So the band is
+    split into overlapping windows that add up to 1, and each window's share ``Q_j w_b`` is
+    computed by quadrature on the coarsest grid ``df*2^k`` whose time functions have decayed to
+    ``_WRAP_LEVEL`` of the peak of ``G^R`` before they wrap around (measured, one grid at a time,
+    halving the step and reusing every frequency already done).  The fine grid then follows
+    exactly by zero padding in time, one transform per distinct step, except in the top
+    ``_EDGE_BAND`` of the band, computed directly (there a smooth window makes the transform
+    blind to the band edge).
     """
     n_pos = int(round(f_max / df))
     r = 1
@@ -315,6 +337,9 @@ def _spectrum(track, speed, offsets, f_max, df, harmonics, quad, step, at_load):
 
     def fill(index):
         nonlocal evaluations
+        index = index[~done[index]]
+        if len(index) == 0:
+            return
         freq = index * df
         qk, ev = harmonics_and_evaluations(track, speed, 2 * np.pi * freq, offsets, harmonics,
                                            quad)
@@ -323,14 +348,39 @@ def _spectrum(track, speed, offsets, f_max, df, harmonics, quad, step, at_load):
         done[index] = True
         evaluations += int(ev.sum())
 
+    freq = np.arange(n_pos + 1) * df
+    edge = _edge_window(freq, f_max)
+    bands = _bands(freq, f_max) * edge
+    steps = np.full(len(bands), r)
+    settled = np.zeros(len(bands), dtype=bool)
     fill(np.arange(0, n_pos + 1, r))
+    # The peak of the whole response's time functions: the scale every band's decay is held to.
+    peak = np.abs(_transform_to_time(q[::r] * edge[::r, None, None])).max()
+    levels = np.full(len(bands), np.inf)
     while True:
-        coarse = q[::r]
-        level, split = _wrap_around(coarse, r * df, f_max)
-        if level <= _WRAP_LEVEL or r == 1:
+        for b in np.flatnonzero(~settled):
+            rb = steps[b]
+            before = levels[b]
+            levels[b] = _decay(_transform_to_time(q[::rb] * bands[b, ::rb, None, None]))[0] / peak
+            settled[b] = levels[b] <= _WRAP_LEVEL or rb == 1
+            # What wraps around of a decaying response falls to about its square when the step
+            # is halved (twice the period); a level that halving left above half its value,
+            # near the tolerance, is the quadrature's own scatter (far offsets), which a finer
+            # step cannot remove: the coarser step then does as well.
+            if not settled[b] and levels[b] > 0.5 * before and before <= _NOISE_LEVEL:
+                steps[b] *= 2
+                levels[b] = before
+                settled[b] = True
+        if settled.all():
             break
-        r //= 2
-        fill(np.arange(r, n_pos + 1, 2 * r))
+        steps[~settled] //= 2
+        fill(np.unique(np.concatenate([
+            np.flatnonzero((bands[b] != 0.0) & (np.arange(n_pos + 1) % steps[b] == 0))
+            for b in np.flatnonzero(~settled)])))
+    level = levels.max()
+    if level > _LEAKAGE_BOUND:
+        fill(np.arange(n_pos + 1))
+        level = _wrap_around(q, df, f_max)[0]
     if level > _LEAKAGE_BOUND:
         enough = _decayed_step(track, speed, offsets, f_max, df, harmonics, quad, q, step,
                                at_load)
@@ -342,23 +392,63 @@ def _spectrum(track, speed, offsets, f_max, df, harmonics, quad, step, at_load):
             f"has not decayed by then (it wraps around at {level:.1%} of its peak, more than "
             f"{_LEAKAGE_BOUND:.1%}); {advice}"
         )
-    if r > 1:
-        n_c = coarse.shape[0] - 1
-        window = _roll_off(np.arange(n_c + 1) * r * df, f_max, _EDGE_BAND / f_max)
-        g_c = _transform_to_time(coarse * window[:, None, None])
-        padded = np.zeros(2 * n_pos, dtype=complex)
-        todo = ~done
-        for jj in range(q.shape[1]):
-            for ix in range(q.shape[2]):
-                padded[:split] = g_c[:split, jj, ix]
-                padded[2 * n_pos - (len(g_c) - split):] = g_c[split:, jj, ix]
-                q[todo, jj, ix] = np.fft.fft(padded)[: n_pos + 1][todo] / (2 * n_c)
-        edge = np.flatnonzero(~done & (np.arange(n_pos + 1) * df > f_max - _EDGE_BAND))
-        if len(edge):
-            fill(edge)
-    freq = np.arange(n_pos + 1) * df
+    todo = ~done
+    if todo.any():
+        padded_sum = np.zeros((np.count_nonzero(todo),) + q.shape[1:], dtype=complex)
+        for rb in np.unique(steps):
+            share = bands[steps == rb].sum(axis=0)
+            padded_sum += _zero_padded(q[::rb] * share[::rb, None, None], rb)[todo]
+        q[todo] = padded_sum
+        fill(np.flatnonzero(todo & (freq > f_max - _EDGE_BAND)))
     q[:, j0, at_load] += _step_spectrum(step, freq)[:, None]
-    return q, evaluations, r * df
+    return q, evaluations, steps * df
+
+
+def _bands(freq: np.ndarray, f_max: float) -> np.ndarray:
+    """Windows ``w_b(f)`` over ``0 <= f <= f_max`` that add up to 1, shape ``(n_b, n_freq)``.
+
+    ``cos^2`` bells centred on ``b*width`` and reaching to the next centres, ``width`` about
+    ``_BAND_HZ``: smooth enough that a window's own time extent (about ``1/width``) is short
+    beside the decay of the response it selects.
+    """
+    parts = max(1, round(f_max / _BAND_HZ))
+    width = f_max / parts
+    distance = np.abs(freq[None, :] / width - np.arange(parts + 1)[:, None])
+    return 1.0 - _smooth_step(distance)
+
+
+def _edge_window(freq: np.ndarray, f_max: float) -> np.ndarray:
+    """1 below ``f_max - _EDGE_BAND``, down to 0 at ``f_max`` (:func:`_smooth_step`)."""
+    return 1.0 - _smooth_step((freq - (f_max - _EDGE_BAND)) / _EDGE_BAND)
+
+
+def _smooth_step(x: np.ndarray) -> np.ndarray:
+    """0 for ``x <= 0``, 1 for ``x >= 1``, between them ``x^4 (35 - 84x + 70x^2 - 20x^3)``.
+
+    The step's first three derivatives vanish at both ends, so that a spectrum windowed with it
+    has time functions that decay like ``t^-5`` beyond the window's own duration (a ``cos^2``
+    roll-off: ``t^-3``), and ``S(x) + S(1 - x) = 1``, so that bells made of it add up to 1.
+    """
+    x = np.clip(x, 0.0, 1.0)
+    return x**4 * (35.0 + x * (-84.0 + x * (70.0 - 20.0 * x)))
+
+
+def _zero_padded(coarse: np.ndarray, ratio: int) -> np.ndarray:
+    """Carry a spectrum from the grid ``ratio*df`` to ``df`` by zero padding its time functions.
+
+    ``coarse`` must have decayed before it wraps around (:func:`_decay` says where to cut the
+    period into positive and negative delays); ``ratio == 1`` returns it as it is.
+    """
+    if ratio == 1:
+        return coarse
+    n_c = coarse.shape[0] - 1
+    n_pos = n_c * ratio
+    g_c = _transform_to_time(coarse)
+    split = _decay(g_c)[1]
+    padded = np.zeros((2 * n_pos,) + coarse.shape[1:], dtype=complex)
+    padded[:split] = g_c[:split]
+    padded[2 * n_pos - (len(g_c) - split):] = g_c[split:]
+    return np.fft.fft(padded, axis=0)[: n_pos + 1] / (2 * n_c)
 
 
 def _transform_to_time(q: np.ndarray) -> np.ndarray:
@@ -380,16 +470,27 @@ def _wrap_around(q: np.ndarray, df: float, f_max: float):
     Returns the smallest envelope level (over where to cut the period) before they wrap around,
     relative to its peak, and the sample at which to cut.
     """
-    window = _roll_off(np.arange(q.shape[0]) * df, f_max, _EDGE_BAND / f_max)
+    window = _edge_window(np.arange(q.shape[0]) * df, f_max)
     g = _transform_to_time(q * window[:, None, None])
+    level, split = _decay(g)
+    return level / np.abs(g).max(), split
+
+
+def _decay(g: np.ndarray) -> tuple[float, int]:
+    """Return the lowest envelope of time functions ``g`` in the second half of their period.
+
+    Also returns the sample where it is reached, where the period is cut into positive and
+    (wrapped) negative delays.  The envelope is the largest ``|g|`` over harmonics and offsets,
+    as a running maximum over 1 % of the period, so that a common zero crossing cannot pass for
+    decay.
+    """
     n = len(g)
     envelope = np.abs(g).max(axis=(1, 2))
-    # running maximum over 1 % of the period, so that a common zero crossing cannot pass for decay
     width = max(1, n // 100)
     padded = np.concatenate([envelope, envelope[:width]])
     smooth = np.max(np.lib.stride_tricks.sliding_window_view(padded, width + 1), axis=-1)[:n]
     split = n // 2 + int(np.argmin(smooth[n // 2:]))
-    return smooth[split] / envelope.max(), split
+    return float(smooth[split]), split
 
 
 def _decayed_step(track, speed, offsets, f_max, df, harmonics, quad, q, step, at_load):
