@@ -138,6 +138,29 @@ def test_each_window_takes_the_step_its_decay_allows_and_padding_is_exact():
     assert err < 15 * _WRAP_LEVEL
 
 
+def test_the_table_does_not_depend_on_what_uncomputed_memory_held(monkeypatch):
+    # Regression: a window's coarse grid reads frequencies outside its support that nothing
+    # computed; with uninitialised memory a long-running process (where np.empty hands back
+    # used memory) got NaN there.  np.empty filled with NaN must change nothing.
+    import wheelrail.track.greens as greens
+
+    args = dict(speed=C400, offsets=(0.0,), f_max_hz=4000.0, df_hz=4.0, harmonics=4)
+    clean = wr.rail_greens_function(TRACK, **args)
+
+    class PoisonedNumpy:
+        def __getattr__(self, name):
+            return getattr(np, name)
+
+        @staticmethod
+        def empty(shape, dtype=float):
+            return np.full(shape, np.nan, dtype=dtype)
+
+    monkeypatch.setattr(greens, "np", PoisonedNumpy())
+    monkeypatch.setattr(greens.cache, "cached_arrays", lambda kind, inputs, compute: compute())
+    poisoned = wr.rail_greens_function(TRACK, **args)
+    assert np.all(np.isfinite(poisoned.g)) and np.array_equal(poisoned.q, clean.q)
+
+
 def _taper(f, start, stop):
     w = np.ones_like(f)
     band = (f > start) & (f < stop)
@@ -212,22 +235,41 @@ def test_paper_resolution_routes_causality_and_fig_6_7_spectra():
 
 
 @pytest.mark.slow
-def test_paper_resolution_table_equals_the_one_of_the_previous_algorithm():
-    # tests/data/rail_greens_before_issue10.npz holds G^R (3 offsets, 5 load positions, 5000
-    # delays) and Q_j (every 29th frequency) as built at the paper's resolution by the algorithm
-    # before issue 10 (commit 69475b9: every 0.5 Hz frequency by locally adaptive quadrature).
-    # The new build computes Q_j on a 2 Hz grid and pads in time; both must agree to 1e-4 of
-    # the peak of G^R per offset and of the driving-point receptance.
-    ref = np.load(Path(__file__).parent / "data" / "rail_greens_before_issue10.npz")
-    gf = wr.rail_greens_function(TRACK, speed=C400, offsets=tuple(ref["offsets"]))
-    assert gf.computed_df_hz > gf.df_hz  # the coarse grid was used
-    err_q = np.abs(gf.q[ref["freq_index"]] - ref["q"]).max() / ref["driving_point_peak"]
-    print(f"Q_j: {err_q:.2e} of the driving-point peak; computed on {gf.computed_df_hz} Hz")
+def test_paper_resolution_table_is_within_1e_4_of_a_converged_one_and_beats_the_older():
+    # Two stored tables at the paper's resolution (3 offsets, 5 load positions, 4875 delays of
+    # G^R; Q_j at every 29th frequency):
+    # - rail_greens_converged.npz: every 0.5 Hz frequency by direct quadrature converged to
+    #   about 1e-7 of the driving-point peak (tests/data/make_rail_greens_converged.py);
+    # - rail_greens_before_issue10.npz: the algorithm before the coarse grids (commit 69475b9:
+    #   every 0.5 Hz frequency, locally adaptive quadrature on 4 rad/m panels), itself about
+    #   1.0e-4 of the peak of G^R away from the converged table at x' = +-2.5 m.
+    # The default build (frequency windows on coarse grids, zero padding, the default
+    # quadrature) must be within 1e-4 of the converged table, per offset and load position for
+    # G^R and of the driving-point peak for Q_j, and its G^R closer to it than the older
+    # algorithm's at the worst load position of every offset.  (The older Q_j come closer at
+    # their worst frequency, 1.3e-5 against about 3e-5 -- its local adaptivity spent more at
+    # the pad resonance -- but its errors share a sign over many frequencies and add up in G^R.)
+    data = Path(__file__).parent / "data"
+    conv = np.load(data / "rail_greens_converged.npz")
+    old = np.load(data / "rail_greens_before_issue10.npz")
+    assert np.array_equal(conv["tau_index"], old["tau_index"])
+    gf = wr.rail_greens_function(TRACK, speed=C400, offsets=tuple(conv["offsets"]))
+    assert gf.computed_df_hz > gf.df_hz  # coarse grids were used
+    peak = conv["driving_point_peak"]
+    err_q = np.abs(gf.q[conv["freq_index"]] - conv["q"]).max() / peak
+    err_q_old = np.abs(old["q"] - conv["q"]).max() / peak
+    print(f"Q_j: {err_q:.2e} of the driving-point peak (older algorithm {err_q_old:.2e})")
     assert err_q < 1e-4
-    tau = ref["tau_index"] * gf.tau_step
-    for ix, x in enumerate(ref["offsets"]):
-        for ip, p in enumerate(ref["load_positions"]):
-            err = np.abs(gf(x, p, tau) - ref["greens"][ix, ip]).max() / ref["greens_peak"][ix]
-            print(f"x'={x}, p={p}: G^R differs by {err:.2e} of its peak")
+    tau = conv["tau_index"] * gf.tau_step
+    for ix, x in enumerate(conv["offsets"]):
+        worst = worst_old = 0.0
+        for ip, p in enumerate(conv["load_positions"]):
+            ref = conv["greens"][ix, ip]
+            err = np.abs(gf(x, p, tau) - ref).max() / conv["greens_peak"][ix]
+            err_old = np.abs(old["greens"][ix, ip] - ref).max() / conv["greens_peak"][ix]
+            print(f"x'={x}, p={p}: G^R {err:.2e} of its peak from the converged table "
+                  f"(older algorithm {err_old:.2e})")
             assert err < 1e-4
-    assert np.allclose(gf.noncausal, ref["noncausal"], rtol=0.01)
+            worst, worst_old = max(worst, err), max(worst_old, err_old)
+        assert worst < worst_old
+    assert np.allclose(gf.noncausal, conv["noncausal"], rtol=0.01)

@@ -1,10 +1,17 @@
 """Moving-load harmonics Q_j: limits, symmetry, convergence, Fig. 4."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 import wheelrail as wr
-from wheelrail.track.moving import Quadrature, moving_harmonics, moving_receptance
+from wheelrail.track.moving import (
+    Quadrature,
+    harmonics_and_evaluations,
+    moving_harmonics,
+    moving_receptance,
+)
 from wheelrail.track.stationary import stationary_receptance
 
 TRACK = wr.Track.paper()
@@ -80,6 +87,20 @@ def test_convergence_in_harmonics_and_quadrature():
         scale = np.abs(q_ref[:, 0])[:, None]
         assert np.max(np.abs(q15 - q_ref) / scale) < 1e-3
         assert np.max(np.abs(qc - q_ref) / scale) < 1e-5
+
+
+def test_default_quadrature_error_against_a_converged_one_at_the_papers_resolution():
+    # Q_j (31 harmonics, x' = 0 and +-2.5 m) at 276 frequencies from 0 to 4 kHz against the
+    # stored converged quadrature (tests/data/make_rail_greens_converged.py): the default
+    # tolerance's error relative to the driving-point receptance at the same frequency, which is
+    # how Quadrature.rtol is defined.  Largest near the pad resonance (about 200 Hz).
+    conv = np.load(Path(__file__).parent / "data" / "rail_greens_converged.npz")
+    freq = conv["freq_index"] * 0.5
+    q = harmonics_and_evaluations(TRACK, C400, 2 * np.pi * freq, tuple(conv["offsets"]), 15)[0]
+    local = np.abs(conv["q"][:, 15, 0])
+    err = np.abs(q - conv["q"]).max(axis=(1, 2)) / local
+    print(f"largest {err.max():.2e} at {freq[err.argmax()]} Hz, median {np.median(err):.2e}")
+    assert err.max() < 1e-4 and np.median(err) < 3e-5
 
 
 def test_bad_speed_is_refused():

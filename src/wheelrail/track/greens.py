@@ -332,7 +332,9 @@ def _spectrum(track, speed, offsets, f_max, df, harmonics, quad, step, at_load):
         r *= 2
     j0 = harmonics
     done = np.zeros(n_pos + 1, dtype=bool)
-    q = np.empty((n_pos + 1, 2 * harmonics + 1, len(offsets)), dtype=complex)
+    # Zeros, not np.empty: a window's coarse grid also takes frequencies outside its support that
+    # no window computed, and they must count as 0 there (0 * garbage can be NaN).
+    q = np.zeros((n_pos + 1, 2 * harmonics + 1, len(offsets)), dtype=complex)
     evaluations = 0
 
     def fill(index):

@@ -51,9 +51,13 @@ class Quadrature:
     ----------
     rtol : accepted sum of the panels' Kronrod-Gauss differences, relative to the largest
         ``|Q_0|``; the difference overstates the error of the Kronrod sum, and the default gives
-        about 5e-5 of the driving-point receptance at every frequency (tests/test_track_moving.py)
+        at most about 6e-5 (median 2e-5) of the driving-point receptance at the same frequency
+        (tests/test_track_moving.py)
     panel_width : width of the initial panels, rad/m (fine enough to see a feature: at most one
-        reciprocal-lattice period ``2*pi/L``)
+        reciprocal-lattice period ``2*pi/L``).  On wider panels the error estimate is barely
+        conservative near the pad resonance and the errors share a sign over many frequencies:
+        with 4 rad/m ``G^R`` at ``x' = +-2.5 m`` ends 1.2e-4 of its peak from a converged table,
+        with the default 2 rad/m 5.7e-5 (tests/test_track_greens.py), for 9 % more evaluations
     core_margin : initial panels of that width cover ``|kappa| <= (J + core_margin)*2*pi/L``
     growth : ratio of successive initial panel widths beyond that region, 1 to 4
     cutoff : largest ``|kappa|``, rad/m (the dropped remainder is of order ``cutoff^-2``)
@@ -61,7 +65,7 @@ class Quadrature:
     """
 
     rtol: float = 5e-4
-    panel_width: float = 4.0
+    panel_width: float = 2.0
     core_margin: float = 1.0
     growth: float = 1.6
     cutoff: float = 5000.0
@@ -97,8 +101,8 @@ class Quadrature:
             raise ValueError(
                 f"Quadrature.panel_width = {self.panel_width} rad/m (growth {self.growth}, cutoff "
                 f"{self.cutoff} rad/m, {harmonics} harmonics) needs {n_core + n_tail:.3g} initial "
-                f"panels, more than {_MOST_PANELS}; use a wider panel_width (default 4), a "
-                "larger growth (default 1.3) or a smaller cutoff (default 5000)"
+                f"panels, more than {_MOST_PANELS}; use a wider panel_width (default 2), a "
+                "larger growth (default 1.6) or a smaller cutoff (default 5000)"
             )
         edges = list(np.linspace(0.0, n_core * self.panel_width, n_core + 1))
         width = self.panel_width
