@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import wheelrail as wr
+from wheelrail.track import moving
 from wheelrail.track.moving import (
     Quadrature,
     harmonics_and_evaluations,
@@ -86,7 +87,9 @@ def test_convergence_in_harmonics_and_quadrature():
         # tolerance is defined that way; the 5 m transfer is far smaller at low frequency)
         scale = np.abs(q_ref[:, 0])[:, None]
         assert np.max(np.abs(q15 - q_ref) / scale) < 1e-3
-        assert np.max(np.abs(qc - q_ref) / scale) < 1e-5
+        # within half the requested rtol = 5e-5: measured 1.1e-5 at 4 kHz (7.8e-6 without Filon
+        # weights, whose error estimate on the wide outer panels is the more conservative)
+        assert np.max(np.abs(qc - q_ref) / scale) < 2.5e-5
 
 
 def test_default_quadrature_error_against_a_converged_one_at_the_papers_resolution():
@@ -101,6 +104,61 @@ def test_default_quadrature_error_against_a_converged_one_at_the_papers_resoluti
     err = np.abs(q - conv["q"]).max(axis=(1, 2)) / local
     print(f"largest {err.max():.2e} at {freq[err.argmax()]} Hz, median {np.median(err):.2e}")
     assert err.max() < 1e-4 and np.median(err) < 3e-5
+
+
+def test_spherical_bessel_functions_of_the_filon_weights():
+    from scipy.special import spherical_jn
+
+    out = np.empty(15)
+    for x in (1.0, 1.7, 3.2, 9.9, 14.9, 15.1, 16.0, 40.0, 333.3, 5000.0):
+        moving._spherical_bessel(x, out)
+        assert np.abs(out - spherical_jn(np.arange(15), x)).max() < 2e-15, x
+
+
+@pytest.mark.parametrize("theta", [1.0, 4.5, 13.0, 60.0, 2500.0])
+def test_filon_weights_integrate_each_rules_polynomials_times_the_oscillation_exactly(theta):
+    # int_{-1}^{1} t^n exp(i theta t) dt against the weights: exact up to degree 14 (Kronrod's
+    # 15 nodes) and 6 (Gauss's 7).  Reference: a 120-point Gauss-Legendre rule while theta <= 60
+    # (exact to rounding), beyond it integration by parts, I_n = [t^n e^{i theta t}/(i theta)]
+    # - n/(i theta) I_{n-1} (stable for theta > n).
+    weights = np.empty((4, 15))
+    moving._filon_weights(theta, weights)
+    kronrod = weights[0] + 1j * weights[1]
+    gauss = weights[2] + 1j * weights[3]
+    if theta <= 60:
+        t, w = np.polynomial.legendre.leggauss(120)
+        exact = [w @ (t**n * np.exp(1j * theta * t)) for n in range(15)]
+    else:
+        exact = [2 * np.sin(theta) / theta]
+        for n in range(1, 15):
+            ends = (np.exp(1j * theta) - (-1) ** n * np.exp(-1j * theta)) / (1j * theta)
+            exact.append(ends - n / (1j * theta) * exact[-1])
+    # (to 1e-13 absolute, the integrals being at most 2)
+    for n in range(15):
+        assert abs(kronrod @ moving._NODES**n - exact[n]) < 1e-13, n
+        if n <= 6:
+            assert abs(gauss @ moving._NODES**n - exact[n]) < 1e-13, n
+    assert np.count_nonzero(gauss[::2]) == 0  # Gauss weights only at its own nodes
+
+
+def test_far_offsets_need_no_finer_panels_with_filon_weights():
+    # Offsets to 45 m (two cars' wheelsets): exp(i*kappa*x') turns many times per panel.  With
+    # the oscillation integrated exactly the default quadrature needs far fewer evaluations and
+    # stays within its tolerance of a converged plain quadrature, relative to the driving-point
+    # receptance at the same frequency.
+    freq = np.array([50.0, 190.0, 1000.0, 3000.0])
+    offsets = (0.0, 17.5, -17.5, 45.0)
+    plain = Quadrature(filon_from=np.inf)
+    converged = Quadrature(rtol=1e-8, panel_width=0.25, max_bisections=90000, filon_from=np.inf)
+    w = 2 * np.pi * freq
+    ref = harmonics_and_evaluations(TRACK, C400, w, offsets, 15, converged)[0]
+    q, ev = harmonics_and_evaluations(TRACK, C400, w, offsets, 15)
+    ev_plain = harmonics_and_evaluations(TRACK, C400, w, offsets, 15, plain)[1]
+    local = np.abs(ref[:, 15, 0])
+    err = np.abs(q - ref).max(axis=(1, 2)) / local
+    print(f"evaluations {ev.sum()} (plain rule {ev_plain.sum()}), error {err.max():.2e}")
+    assert ev.sum() < 0.5 * ev_plain.sum()
+    assert err.max() < 1e-4
 
 
 def test_bad_speed_is_refused():

@@ -156,6 +156,8 @@ def test_hopeless_work_is_refused_before_it_starts(kwargs, name):
         (dict(core_margin=-1.0), "core_margin"),
         (dict(max_bisections=-1), "max_bisections"),
         (dict(max_bisections=10**9), "max_bisections"),
+        (dict(filon_from=0.5), "filon_from"),
+        (dict(filon_from=np.nan), "filon_from"),
     ],
 )
 def test_bad_quadrature_settings_are_refused(kwargs, name):

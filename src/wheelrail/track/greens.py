@@ -64,8 +64,8 @@ _SCHEMA = 5  # bump when the meaning or layout of the cached table changes
 # error it leaves in Q_j is at most about 5-15 times this, relative to the driving-point peak
 # (benchmarks/bench_track.py, tests/test_track_greens.py).
 _WRAP_LEVEL = 2e-6
-# A window whose wrap-around is within this of the peak, and that halving its step does not halve,
-# is taken as decayed down to the quadrature's scatter (see _spectrum).
+# A window whose wrap-around was within this of the peak, and that halving its step did not
+# halve, is taken as decayed down to the quadrature's scatter (see _spectrum).
 _NOISE_LEVEL = 10 * _WRAP_LEVEL
 _COARSEST_HZ = 16.0  # coarsest frequency step tried first
 _EDGE_BAND = 50.0  # Hz below f_max where Q_j is computed on the fine grid directly
@@ -322,7 +322,7 @@ def _spectrum(track, speed, offsets, f_max, df, harmonics, quad, step, at_load):
     computed by quadrature on the coarsest grid ``df*2^k`` whose time functions have decayed to
     ``_WRAP_LEVEL`` of the peak of ``G^R`` before they wrap around (measured, one grid at a time,
     halving the step and reusing every frequency already done).  The fine grid then follows
-    exactly by zero padding in time, one transform per distinct step, except in the top
+    exactly by zero padding each window's time functions, except in the top
     ``_EDGE_BAND`` of the band, computed directly (there a smooth window makes the transform
     blind to the band edge).
     """
@@ -367,11 +367,9 @@ def _spectrum(track, speed, offsets, f_max, df, harmonics, quad, step, at_load):
             settled[b] = levels[b] <= _WRAP_LEVEL or rb == 1
             # What wraps around of a decaying response falls to about its square when the step
             # is halved (twice the period); a level that halving left above half its value,
-            # near the tolerance, is the quadrature's own scatter (far offsets), which a finer
-            # step cannot remove: the coarser step then does as well.
+            # near the tolerance, is the quadrature's own scatter, which a finer step cannot
+            # remove: refining stops there (the step stays, its frequencies being computed).
             if not settled[b] and levels[b] > 0.5 * before and before <= _NOISE_LEVEL:
-                steps[b] *= 2
-                levels[b] = before
                 settled[b] = True
         if settled.all():
             break
@@ -396,11 +394,7 @@ def _spectrum(track, speed, offsets, f_max, df, harmonics, quad, step, at_load):
         )
     todo = ~done
     if todo.any():
-        padded_sum = np.zeros((np.count_nonzero(todo),) + q.shape[1:], dtype=complex)
-        for rb in np.unique(steps):
-            share = bands[steps == rb].sum(axis=0)
-            padded_sum += _zero_padded(q[::rb] * share[::rb, None, None], rb)[todo]
-        q[todo] = padded_sum
+        q[todo] = _padded_windows(q, bands, steps)[todo]
         fill(np.flatnonzero(todo & (freq > f_max - _EDGE_BAND)))
     q[:, j0, at_load] += _step_spectrum(step, freq)[:, None]
     return q, evaluations, steps * df
@@ -433,6 +427,20 @@ def _smooth_step(x: np.ndarray) -> np.ndarray:
     """
     x = np.clip(x, 0.0, 1.0)
     return x**4 * (35.0 + x * (-84.0 + x * (70.0 - 20.0 * x)))
+
+
+def _padded_windows(q: np.ndarray, bands: np.ndarray, steps: np.ndarray) -> np.ndarray:
+    """Sum the windows' shares ``q*w_b``, each carried from its own grid to the fine one.
+
+    ``q`` (fine grid) must hold every frequency of window ``b``'s grid ``steps[b]`` within its
+    support.  Each window is padded on its own, with its own cut of the period into positive and
+    negative delays: windows on the same grid can end at different delays, and one cut for their
+    sum could put one window's late response or early non-causal leakage on the wrong side.
+    """
+    out = np.zeros_like(q)
+    for b, rb in enumerate(steps):
+        out += _zero_padded(q[::rb] * bands[b, ::rb, None, None], rb)
+    return out
 
 
 def _zero_padded(coarse: np.ndarray, ratio: int) -> np.ndarray:

@@ -21,9 +21,12 @@ decays like ``kappa^-3`` and is integrated by Gauss-Kronrod panels: fine panels 
 wavenumbers every harmonic needs, geometrically growing ones beyond, then global bisection of the
 worst panel (the near-real poles of the supported track's denominator) until the error estimates
 add up to the tolerance.  Each panel's nodes are contracted with the weights once, in real
-arithmetic, and offsets ``+-x'`` share one set of sums.  Frequencies are shared between threads
-in interleaved order (the work per frequency grows with it).  Verified for load frequencies up
-to ``F_VERIFIED_HZ`` = 20 kHz.
+arithmetic, and offsets ``+-x'`` share one set of sums.  Where ``exp(i*kappa*x')`` turns many
+times over a panel (far offsets, wide outer panels) it is integrated exactly against the rule's
+polynomial through the nodes (Filon's method, weights from spherical Bessel functions), so that
+a far offset does not force narrower panels: offsets to 45 m cost 3x fewer evaluations.
+Frequencies are shared between threads in interleaved order (the work per frequency grows with
+it).  Verified for load frequencies up to ``F_VERIFIED_HZ`` = 20 kHz.
 """
 
 from __future__ import annotations
@@ -62,6 +65,10 @@ class Quadrature:
     growth : ratio of successive initial panel widths beyond that region, 1 to 4
     cutoff : largest ``|kappa|``, rad/m (the dropped remainder is of order ``cutoff^-2``)
     max_bisections : most bisections per frequency (a warning says when they did not suffice)
+    filon_from : on a panel where ``exp(i*kappa*x')`` turns through more than this many radians
+        per half-width (``half-width * |x'|``), the oscillation is integrated exactly against
+        the polynomial through the nodes (Filon's method) instead of being sampled by the rule;
+        ``inf`` never.  At least 1 (below that the plain rule is the more accurate)
     """
 
     rtol: float = 5e-4
@@ -70,12 +77,15 @@ class Quadrature:
     growth: float = 1.6
     cutoff: float = 5000.0
     max_bisections: int = 4000
+    filon_from: float = 8.0
 
     def __post_init__(self):
         """Refuse settings that cannot work, naming the field."""
         for name in ("rtol", "panel_width", "cutoff"):
             positive(f"Quadrature.{name}", getattr(self, name))
         non_negative("Quadrature.core_margin", self.core_margin)
+        if not self.filon_from >= 1.0:  # (also refuses NaN)
+            raise ValueError(f"Quadrature.filon_from must be at least 1, got {self.filon_from!r}")
         if not self.rtol < 1.0:
             raise ValueError(f"Quadrature.rtol must be below 1, got {self.rtol!r}")
         if not 1.0 <= self.growth <= 4.0:  # (also refuses NaN)
@@ -210,8 +220,8 @@ def _harmonics_kernel(track, speed, omega, offsets, js, quad):
     # Offsets as distinct distances |x'| and signed indices into them (see _panel).
     distances, index = np.unique(np.abs(offsets), return_inverse=True)
     sides = np.where(offsets < 0, -1, 1) * (index.astype(np.int64) + 1)
-    args = (omega, edges, quad.rtol, quad.max_bisections, js.astype(np.int64), offsets, distances,
-            sides, e, params, q, evaluations, converged)
+    args = (omega, edges, quad.rtol, quad.max_bisections, quad.filon_from, js.astype(np.int64),
+            offsets, distances, sides, e, params, q, evaluations, converged)
     # Threads take interleaved frequencies: the work per frequency grows with it, so contiguous
     # blocks would leave the thread with the low half idle.
     n_threads = max(1, min(numba.get_num_threads(), len(omega)))
@@ -256,6 +266,16 @@ _NODES = np.concatenate([-_XGK[:-1], _XGK[::-1]])
 _KRONROD = np.concatenate([_WGK[:-1], _WGK[::-1]])
 _GAUSS = np.zeros(15)
 _GAUSS[[1, 3, 5, 7, 9, 11, 13]] = np.concatenate([_WG[:-1], _WG[::-1]])
+
+
+def _lagrange_in_legendre(nodes: np.ndarray) -> np.ndarray:
+    """``C[k, i]``: the Legendre coefficients of the Lagrange polynomial of node ``i``."""
+    return np.linalg.inv(np.polynomial.legendre.legvander(nodes, len(nodes) - 1))
+
+
+_LAGRANGE_KRONROD = _lagrange_in_legendre(_NODES)
+_LAGRANGE_GAUSS = np.zeros((15, 15))
+_LAGRANGE_GAUSS[:7, 1::2] = _lagrange_in_legendre(_NODES[1::2])
 
 
 # Reassociation and fused multiply-add let the harmonic loop vectorise; the flags that assume no
@@ -357,18 +377,25 @@ def _harmonic_terms(kap, w2, z0, z1, shift, params, cos_e, sin_e, j0, re, im):
 
 
 @numba.njit(cache=True, nogil=True, fastmath={"nsz", "arcp", "contract", "reassoc"})
-def _panel(Om, a, b, shift, distances, sides, e, params, cos_e, sin_e, j0, values, sums, kron):
+def _panel(Om, a, b, shift, distances, sides, e, params, cos_e, sin_e, j0, filon, values, sums,
+           weights, kron):
     """Kronrod sums over [a, b] into ``kron``; returns the largest ``|Kronrod - Gauss|``.
 
     The integrand is evaluated once per node for every harmonic, then each panel's nodes are
-    contracted with the weights times ``exp(i*kappa*x')``, in real arithmetic with the harmonics
+    contracted with weights for ``exp(i*kappa*x')``, in real arithmetic with the harmonics
     innermost so that the contraction vectorises.  The offsets come as distances ``|x'|``
     (``distances``) and, per offset, the index of its distance times its sign (``sides``,
-    ``+-(index + 1)``): with ``f = re + i*im`` and ``exp(i*kappa*|x'|) = c + i*s`` the four real
-    sums ``A = sum w*re*c``, ``B = sum w*im*s``, ``C = sum w*re*s``, ``D = sum w*im*c`` give
-    ``(A - B) + i*(C + D)`` at ``+|x'|`` and ``(A + B) + i*(D - C)`` at ``-|x'|``, so a pair of
-    offsets ``+-x'`` costs one.  The Gauss sums run over the Gauss rule's own seven nodes.
-    ``scratch`` (``(38, n_j)``) is working space.
+    ``+-(index + 1)``).  With ``kappa = mid + half*t`` the factor is ``exp(i*mid*|x'|)`` times
+    ``exp(i*theta*t)``, ``theta = half*|x'|``, and the rule's weights for the latter are
+    ``W = Wr + i*Wi``: ``w_k exp(i*theta*t_k)`` (the rule applied to the whole product) while
+    ``theta <= filon``, beyond that :func:`_filon_weights` (the oscillation integrated exactly
+    against the polynomial through the nodes, so that a far offset needs no narrower panels).
+    With ``f = re + i*im`` the four real sums ``A = sum Wr*re``, ``B = sum Wi*im``,
+    ``C = sum Wi*re``, ``D = sum Wr*im`` give ``(A - B) + i*(C + D)`` at ``+|x'|`` and, the
+    weights being conjugate there, ``(A + B) + i*(D - C)`` at ``-|x'|``, so a pair of offsets
+    ``+-x'`` costs one.  The Gauss sums run over the Gauss rule's own seven nodes.
+    ``values`` (``(30, n_j)``), ``sums`` (``(8, n_j)``) and ``weights`` (``(4, 15)``: the
+    Kronrod ``Wr``, ``Wi``, then the Gauss ones, 0 at the Kronrod-only nodes) are working space.
     """
     mid = 0.5 * (a + b)
     half = 0.5 * (b - a)
@@ -385,26 +412,99 @@ def _panel(Om, a, b, shift, distances, sides, e, params, cos_e, sin_e, j0, value
                        im[i])
     err_sq = 0.0
     for ir in range(len(distances)):
+        theta = half * distances[ir]
+        if theta > filon:
+            _filon_weights(theta, weights)
+        else:
+            for i in range(15):
+                c = math.cos(theta * _NODES[i])
+                s = math.sin(theta * _NODES[i])
+                weights[0, i] = _KRONROD[i] * c
+                weights[1, i] = _KRONROD[i] * s
+                weights[2, i] = _GAUSS[i] * c
+                weights[3, i] = _GAUSS[i] * s
         sums[:, :] = 0.0  # A, B, C, D of the Kronrod rule, then of the Gauss rule
         for i in range(15):
-            arg = (mid + half * _NODES[i]) * distances[ir]
-            c = math.cos(arg)
-            s = math.sin(arg)
-            _contract(re[i], im[i], half * _KRONROD[i] * c, half * _KRONROD[i] * s, sums[:4])
+            _contract(re[i], im[i], half * weights[0, i], half * weights[1, i], sums[:4])
             if i % 2 == 1:
-                _contract(re[i], im[i], half * _GAUSS[i] * c, half * _GAUSS[i] * s, sums[4:])
+                _contract(re[i], im[i], half * weights[2, i], half * weights[3, i], sums[4:])
+        rot_c = math.cos(mid * distances[ir])
+        rot_s = math.sin(mid * distances[ir])
         for ix in range(n_x):
             if abs(sides[ix]) != ir + 1:
                 continue
             sign = 1.0 if sides[ix] > 0 else -1.0
+            turn = complex(rot_c, sign * rot_s)
             for jj in range(n_j):
                 kr = sums[0, jj] - sign * sums[1, jj]
                 ki = sums[3, jj] + sign * sums[2, jj]
                 gr = sums[4, jj] - sign * sums[5, jj]
                 gi = sums[7, jj] + sign * sums[6, jj]
-                kron[jj, ix] = complex(kr, ki)
+                kron[jj, ix] = complex(kr, ki) * turn
                 err_sq = max(err_sq, (kr - gr) ** 2 + (ki - gi) ** 2)
     return math.sqrt(err_sq)
+
+
+@numba.njit(cache=True, nogil=True)
+def _filon_weights(theta, weights):
+    """Weights of the Kronrod and Gauss rules for ``int f(t) exp(i*theta*t) dt`` over [-1, 1].
+
+    Each rule's polynomial through its nodes, integrated exactly against the oscillation
+    (Filon's method): with the Legendre coefficients of the node polynomials (``_LAGRANGE_*``)
+    and ``int P_k(t) exp(i*theta*t) dt = 2 i^k j_k(theta)`` (spherical Bessel functions), the
+    weight of node ``i`` is ``sum_k C[k, i] 2 i^k j_k(theta)``.  Rows of ``weights``: Kronrod
+    real and imaginary parts, Gauss real and imaginary parts (at the odd nodes, 0 elsewhere).
+    """
+    bessel = np.empty(15)
+    _spherical_bessel(theta, bessel)
+    for i in range(15):
+        wr = 0.0
+        wi = 0.0
+        gr = 0.0
+        gi = 0.0
+        for k in range(15):
+            term = 2.0 * bessel[k] * (1.0 if k % 4 < 2 else -1.0)  # 2 i^k j_k, i^k split below
+            if k % 2 == 0:
+                wr += _LAGRANGE_KRONROD[k, i] * term
+                gr += _LAGRANGE_GAUSS[k, i] * term
+            else:
+                wi += _LAGRANGE_KRONROD[k, i] * term
+                gi += _LAGRANGE_GAUSS[k, i] * term
+        weights[0, i] = wr
+        weights[1, i] = wi
+        weights[2, i] = gr
+        weights[3, i] = gi
+
+
+@numba.njit(cache=True, nogil=True)
+def _spherical_bessel(x, out):
+    """``j_k(x)`` for ``k = 0..len(out)-1`` and ``x >= 1``, into ``out``.
+
+    Upward recurrence ``j_{k+1} = (2k+1)/x j_k - j_{k-1}`` where it is stable (every ``k < x``),
+    else Miller's downward recurrence from well above the top order, scaled to the closed form
+    of ``j_0`` or ``j_1``, whichever is larger.
+    """
+    n = len(out)
+    s = math.sin(x)
+    c = math.cos(x)
+    j0 = s / x
+    j1 = s / (x * x) - c / x
+    if x > n:
+        out[0] = j0
+        out[1] = j1
+        for k in range(1, n - 1):
+            out[k + 1] = (2 * k + 1) / x * out[k] - out[k - 1]
+        return
+    above = 0.0
+    here = 1e-30
+    for k in range(n + 30, 0, -1):
+        below = (2 * k + 1) / x * here - above
+        above, here = here, below
+        if k - 1 < n:
+            out[k - 1] = here
+    scale = j0 / out[0] if abs(j0) >= abs(j1) else j1 / out[1]
+    for k in range(n):
+        out[k] *= scale
 
 
 @numba.njit(cache=True, nogil=True, fastmath={"nsz", "arcp", "contract", "reassoc"})
@@ -418,8 +518,8 @@ def _contract(re, im, wc, ws, sums):
 
 
 @numba.njit(cache=True, nogil=True)
-def _kernel(first, stride, omega, edges, rtol, max_bisections, js, offsets, distances, sides, e,
-            params, q, evaluations, converged):
+def _kernel(first, stride, omega, edges, rtol, max_bisections, filon, js, offsets, distances,
+            sides, e, params, q, evaluations, converged):
     """``q[io]`` for ``io = first, first + stride, ...`` (the frequencies one thread takes).
 
     Globally adaptive (as QUADPACK's qag): after one pass over the initial panels, the panel with
@@ -444,6 +544,7 @@ def _kernel(first, stride, omega, edges, rtol, max_bisections, js, offsets, dist
     capacity = n_initial + max_bisections + 1
     values = np.empty((30, n_j))
     sums = np.empty((8, n_j))
+    weights = np.empty((4, 15))
     lo = np.empty(capacity)
     hi = np.empty(capacity)
     err = np.empty(capacity)
@@ -456,7 +557,7 @@ def _kernel(first, stride, omega, edges, rtol, max_bisections, js, offsets, dist
         for ip in range(n_initial):
             lo[ip], hi[ip] = edges[ip], edges[ip + 1]
             err[ip] = _panel(Om, lo[ip], hi[ip], shift, distances, sides, e, params, cos_e,
-                             sin_e, j0, values, sums, part[ip])
+                             sin_e, j0, filon, values, sums, weights, part[ip])
             budget_used += err[ip]
             total += part[ip]
         scale = 0.0
@@ -475,10 +576,10 @@ def _kernel(first, stride, omega, edges, rtol, max_bisections, js, offsets, dist
             budget_used -= err[worst]
             hi[worst] = mid
             err[worst] = _panel(Om, a, mid, shift, distances, sides, e, params, cos_e, sin_e,
-                                j0, values, sums, part[worst])
+                                j0, filon, values, sums, weights, part[worst])
             lo[n], hi[n] = mid, b
             err[n] = _panel(Om, mid, b, shift, distances, sides, e, params, cos_e, sin_e, j0,
-                            values, sums, part[n])
+                            filon, values, sums, weights, part[n])
             budget_used += err[worst] + err[n]
             n += 1
         evaluations[io] = 15 * (2 * n - n_initial)
