@@ -43,6 +43,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+import numba
 import numpy as np
 
 from .. import cache
@@ -433,32 +434,31 @@ def _padded_windows(q: np.ndarray, bands: np.ndarray, steps: np.ndarray) -> np.n
     """Sum the windows' shares ``q*w_b``, each carried from its own grid to the fine one.
 
     ``q`` (fine grid) must hold every frequency of window ``b``'s grid ``steps[b]`` within its
-    support.  Each window is padded on its own, with its own cut of the period into positive and
-    negative delays: windows on the same grid can end at different delays, and one cut for their
-    sum could put one window's late response or early non-causal leakage on the wrong side.
+    support; each share must have decayed before it wraps around on that grid.  A share's time
+    functions are cut into positive and negative delays where its own envelope is lowest
+    (:func:`_decay`: windows on the same grid can end at different delays, and one cut for their
+    sum could put one window's late response or early non-causal leakage on the wrong side),
+    zero padded to the fine grid's period, and the windows on one grid transformed back together.
     """
+    import scipy.fft  # (numpy's has no threads: the batch of harmonics and offsets on several)
+
+    n_pos = q.shape[0] - 1
     out = np.zeros_like(q)
-    for b, rb in enumerate(steps):
-        out += _zero_padded(q[::rb] * bands[b, ::rb, None, None], rb)
+    for ratio in np.unique(steps):
+        members = np.flatnonzero(steps == ratio)
+        if ratio == 1:
+            out += q * bands[members].sum(axis=0)[:, None, None]
+            continue
+        n_c = n_pos // ratio
+        padded = np.zeros((2 * n_pos,) + q.shape[1:], dtype=complex)
+        for b in members:
+            g_c = _transform_to_time(q[::ratio] * bands[b, ::ratio, None, None])
+            split = _decay(g_c)[1]
+            padded[:split] += g_c[:split]
+            padded[2 * n_pos - (2 * n_c - split):] += g_c[split:]
+        out += scipy.fft.fft(padded, axis=0, overwrite_x=True,
+                             workers=numba.get_num_threads())[: n_pos + 1] / (2 * n_c)
     return out
-
-
-def _zero_padded(coarse: np.ndarray, ratio: int) -> np.ndarray:
-    """Carry a spectrum from the grid ``ratio*df`` to ``df`` by zero padding its time functions.
-
-    ``coarse`` must have decayed before it wraps around (:func:`_decay` says where to cut the
-    period into positive and negative delays); ``ratio == 1`` returns it as it is.
-    """
-    if ratio == 1:
-        return coarse
-    n_c = coarse.shape[0] - 1
-    n_pos = n_c * ratio
-    g_c = _transform_to_time(coarse)
-    split = _decay(g_c)[1]
-    padded = np.zeros((2 * n_pos,) + coarse.shape[1:], dtype=complex)
-    padded[:split] = g_c[:split]
-    padded[2 * n_pos - (len(g_c) - split):] = g_c[split:]
-    return np.fft.fft(padded, axis=0)[: n_pos + 1] / (2 * n_c)
 
 
 def _transform_to_time(q: np.ndarray) -> np.ndarray:
@@ -467,11 +467,14 @@ def _transform_to_time(q: np.ndarray) -> np.ndarray:
     The spectrum is ``Q_j(k*df)``, ``k >= 0``, completed by the reality condition (the sample at
     ``+-f_max`` is taken as 0: callers window the spectrum to 0 there).
     """
+    import scipy.fft
+
     n_pos = q.shape[0] - 1
     spec = np.zeros((2 * n_pos,) + q.shape[1:], dtype=complex)
     spec[:n_pos] = q[:n_pos]
     spec[n_pos + 1:] = np.conj(q[1:n_pos, ::-1, :])[::-1]
-    return np.fft.ifft(spec, axis=0) * (2 * n_pos)
+    return scipy.fft.ifft(spec, axis=0, overwrite_x=True, workers=numba.get_num_threads()) * (
+        2 * n_pos)
 
 
 def _wrap_around(q: np.ndarray, df: float, f_max: float):
