@@ -161,6 +161,35 @@ def test_the_table_does_not_depend_on_what_uncomputed_memory_held(monkeypatch):
     assert np.all(np.isfinite(poisoned.g)) and np.array_equal(poisoned.q, clean.q)
 
 
+@pytest.mark.parametrize("scatter", [0.0, 1e-5])
+def test_refinement_stops_at_the_quadratures_scatter(monkeypatch, scatter):
+    # A spectrum with a known decay (1/(1/tau + 2*pi*i*f), tau = 10 ms) in place of the
+    # quadrature, with or without a random scatter of 1e-5 of its peak per frequency: the
+    # scatter's floor in the time functions does not fall when the step is halved, so refining
+    # stops there instead of computing every frequency, and the padded table is as good as the
+    # scattered values themselves.
+    import wheelrail.track.greens as greens
+
+    rng = np.random.default_rng(1)
+    computed = []
+
+    def known(track, speed, omega, offsets, harmonics, quad):
+        q = np.zeros((len(omega), 2 * harmonics + 1, len(offsets)), dtype=complex)
+        q[:, harmonics, 0] = 1.0 / (100.0 + 1j * omega)
+        q += scatter * 0.01 * (rng.standard_normal(q.shape) + 1j * rng.standard_normal(q.shape))
+        computed.append(len(omega))
+        return q, np.ones(len(omega), dtype=int)
+
+    monkeypatch.setattr(greens, "harmonics_and_evaluations", known)
+    q, _, steps = greens._spectrum(TRACK, C400, (1.0,), 4000.0, 0.5, 2, None, 0.0, [])
+    freq = np.arange(len(q)) * 0.5
+    err = np.abs(q[:, 2, 0] - 1.0 / (100.0 + 2j * np.pi * freq)).max() / 0.01
+    print(f"scatter {scatter}: steps {steps} Hz, {sum(computed)} of {len(q)} frequencies "
+          f"computed, error {err:.2e} of the peak")
+    assert sum(computed) < 0.1 * len(q) and steps.min() >= 4.0
+    assert err < (15 * _WRAP_LEVEL if scatter == 0.0 else 10 * scatter)
+
+
 def _taper(f, start, stop):
     w = np.ones_like(f)
     band = (f > start) & (f < stop)
