@@ -72,11 +72,13 @@ def test_rail_weights_integrate_the_greens_function():
     dt = 6.25e-5
     n = int(gf.tau_max / dt)
     weights = rail_weights(gf, 0.0, dt, n)
-    # The stencil over the table samples equals evaluating the interpolant at every Gauss node.
+    # The stencil over the table samples equals evaluating the interpolant at every Gauss node
+    # (for h >= 0; the weights of -h are their conjugates).
     falling, rising = _interval_moments(gf, 0.0, dt, np.arange(n))
     by_nodes = falling
     by_nodes[:, 1:] += rising[:, :-1]
-    assert np.abs(weights - by_nodes).max() <= 1e-13 * np.abs(weights).max()
+    assert np.abs(weights[gf.harmonics:] - by_nodes).max() <= 1e-13 * np.abs(weights).max()
+    assert np.array_equal(weights[: gf.harmonics], np.conj(weights[: gf.harmonics:-1]))
     # The hats add up to one, so the weights sum to the integral of g_h over the memory: the
     # steady response Q_h(0, f = 0) (up to the table's end and its small non-causal leak).
     q0 = gf.q[0, :, 0]

@@ -224,7 +224,9 @@ def test_paper_resolution_routes_causality_and_fig_6_7_spectra():
         raw2 = moving_point_impulse_response(TRACK, C400, x, p, tau)
         peak = np.abs(raw1).max()
         print(f"x'={x}: raw routes differ by {np.abs(raw1 - raw2).max() / peak:.4f} of the peak")
-        phase = np.exp(-2j * np.pi * gf.js * p / 0.65)
+        # (the table holds j >= 0; the conjugate harmonics double the real part)
+        phase = np.exp(-2j * np.pi * np.arange(gf.harmonics + 1) * p / 0.65)
+        phase[1:] *= 2.0
         g1 = np.real(phase @ g_w[:, ix, :])
         t1 = np.arange(g1.size) * gf.tau_step
         # (kept as computed for tau < 0: that is the 8 kHz band limit of the step at 0, which

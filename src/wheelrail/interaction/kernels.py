@@ -39,7 +39,8 @@ def rail_weights(gf: RailGreensFunction, offset: float, dt: float, n_lags: int) 
 
     Needs the table up to ``n_lags*dt`` (at most ``gf.tau_max``).
 
-    Returns shape ``(n_harmonics, n_lags)``, complex.  The hat's two halves are integrated
+    Returns shape ``(n_harmonics, n_lags)``, complex (computed for ``h >= 0``: the weights of
+    ``-h`` are their conjugates, the hat being real).  The hat's two halves are integrated
     interval by interval: on ``[i dt, (i+1) dt]`` the rising half belongs to lag ``i + 1`` and the
     falling half to lag ``i`` (the last rising half is never needed).  When ``dt`` is a whole
     number ``r`` of table steps every interval is split at the table's samples, each piece is a
@@ -75,7 +76,7 @@ def rail_weights(gf: RailGreensFunction, offset: float, dt: float, n_lags: int) 
         falling[:, edge], rising[:, edge] = _interval_moments(gf, offset, dt, edge)
     out = falling
     out[:, 1:] += rising[:, :-1]
-    return out
+    return np.concatenate([np.conj(out[:0:-1]), out])
 
 
 def _nodes(pieces: int):
@@ -91,19 +92,19 @@ def _nodes(pieces: int):
 def _interval_moments(gf: RailGreensFunction, offset: float, dt: float, intervals):
     """Return the falling and rising hat integrals over the given intervals.
 
-    Each has the shape ``(n_harmonics, len(intervals))``; they evaluate the interpolant at the
-    Gauss nodes.
+    Each has the shape ``(J + 1, len(intervals))`` (``h = 0..J``); they evaluate the interpolant
+    at the Gauss nodes.
     """
     u, wu = _nodes(max(1, int(np.ceil(dt / gf.tau_step - 1e-9))))
     per = u.size
     intervals = np.asarray(intervals)
-    falling = np.zeros((gf.js.size, intervals.size), dtype=complex)
+    falling = np.zeros((gf.harmonics + 1, intervals.size), dtype=complex)
     rising = np.zeros_like(falling)
     step = max(1, _CHUNK_NODES // per)
     for start in range(0, intervals.size, step):
         part = slice(start, min(start + step, intervals.size))
         tau = (intervals[part, None] + u[None, :]) * dt
-        g = gf.harmonic(offset, tau.ravel()).reshape(tau.shape[0], per, -1)
+        g = gf.nonnegative_harmonics(offset, tau.ravel()).reshape(tau.shape[0], per, -1)
         falling[:, part] = np.einsum("ipj,p->ji", g, wu * (1.0 - u)) * dt
         rising[:, part] = np.einsum("ipj,p->ji", g, wu * u) * dt
     return falling, rising

@@ -9,9 +9,10 @@ Meaning: the displacement at ``p + x'`` at time ``tau`` due to a unit impulse (1
 ``p - c*tau`` at time 0; ``p`` is where the moving frame is when the response is *observed*.
 With this definition the paper's Eq. (7) holds as printed.
 
-Storage and evaluation.  Only the harmonics ``g_j`` are stored (for ``0 <= tau < 1/(2*df)``, on
-a grid ``oversample`` times finer than ``1/(2*f_max)`` by zero padding the spectrum), together
-with the ``Q_j(x', f >= 0)`` they came from.  At ``x' = 0`` the response jumps at ``tau = 0+``
+Storage and evaluation.  Only the harmonics ``g_j``, ``j >= 0``, are stored (``G^R`` is real, so
+``g_-j = conj(g_j)``; for ``0 <= tau < 1/(2*df)``, on a grid ``oversample`` times finer than
+``1/(2*f_max)`` by zero padding the spectrum), together with the ``Q_j(x', f >= 0)`` they came
+from.  At ``x' = 0`` the response jumps at ``tau = 0+``
 by the shear-wave step ``1/(2*sqrt(rhoA*kGA))``; that step is split off analytically before the
 transform and added back exactly, so it leaves no ripple.  Between samples ``g_j`` is
 interpolated by Keys' cubic convolution (third-order accurate; at the default oversampling of 4
@@ -60,7 +61,7 @@ from .moving import (
 from .params import Track
 from .stationary import FloquetTrack
 
-_SCHEMA = 5  # bump when the meaning or layout of the cached table changes
+_SCHEMA = 6  # bump when the meaning or layout of the cached table changes
 # Tolerated wrap-around of each window's coarse-grid time functions, of the peak of G^R: the
 # error it leaves in Q_j is at most about 5-15 times this, relative to the driving-point peak
 # (benchmarks/bench_track.py, tests/test_track_greens.py).
@@ -100,7 +101,8 @@ class RailGreensFunction:
     df_hz: float
     harmonics: int
     tau_step: float
-    g: np.ndarray = field(repr=False)  # (n_harmonics, n_offsets, n_tau) complex, tau = k*tau_step
+    # (harmonics + 1, n_offsets, n_tau) complex: g_j for j = 0..J at tau = k*tau_step
+    g: np.ndarray = field(repr=False)
     q: np.ndarray = field(repr=False)  # (n_freq, n_harmonics, n_offsets) complex, f = k*df >= 0
     noncausal: np.ndarray = field(repr=False)  # per offset: max|G(tau < 0)| / max|G(tau >= 0)|
     evaluations: int = 0  # wavenumber-integrand evaluations the table took to build
@@ -145,6 +147,14 @@ class RailGreensFunction:
 
     def harmonic(self, offset: float, tau) -> np.ndarray:
         """``g_j(x', tau)``, shape ``tau.shape + (n_harmonics,)``; 0 for tau < 0."""
+        half = self.nonnegative_harmonics(offset, tau)
+        return np.concatenate([np.conj(half[..., :0:-1]), half], axis=-1)
+
+    def nonnegative_harmonics(self, offset: float, tau) -> np.ndarray:
+        """``g_j(x', tau)``, ``j = 0..J``, shape ``tau.shape + (J + 1,)``; 0 for tau < 0.
+
+        The others are their conjugates (``G^R`` is real): ``g_-j = conj(g_j)``.
+        """
         tau = finite_array("tau", tau, "s")
         if np.any(tau > self.tau_max):
             raise ValueError(
@@ -152,8 +162,7 @@ class RailGreensFunction:
                 f"{self.df_hz} resolves only {self.tau_max:.4g} s; use df_hz <= "
                 f"{0.5 / tau.max():.4g}"
             )
-        table = self.g[:, self.offset_index(offset), :]
-        out = _keys_cubic(table, tau / self.tau_step)
+        out = _keys_cubic(self.g[:, self.offset_index(offset), :], tau / self.tau_step)
         return np.where((tau < 0)[..., None], 0.0, out)
 
     def __call__(self, offset: float, load_position, tau) -> np.ndarray:
@@ -161,7 +170,10 @@ class RailGreensFunction:
         tau = finite_array("tau", tau, "s")
         p = finite_array("load_position", load_position, "m")
         tau, p = np.broadcast_arrays(tau, p)
-        return np.real(np.sum(self.harmonic(offset, tau) * self.phases(p), axis=-1))
+        # Re sum_j phase_j g_j = Re(g_0 + 2 sum_{j>0} phase_j g_j), phases and g conjugate in j
+        weight = self.phases(p)[..., self.harmonics:] * np.where(
+            np.arange(self.harmonics + 1) > 0, 2.0, 1.0)
+        return np.real(np.sum(self.nonnegative_harmonics(offset, tau) * weight, axis=-1))
 
     def static(self, offset: float, load_position) -> np.ndarray:
         """``Q(x', p, 0)``: deflection per newton of a constant load moving at ``speed``, m/N."""
@@ -530,14 +542,14 @@ def _decayed_step(track, speed, offsets, f_max, df, harmonics, quad, q, step, at
 def _time_table(q, f_max, df, taper, oversample, spacing, step, at_load, j0):
     """Transform ``Q_j`` to the stored table ``g_j(x', tau >= 0)``.
 
-    Returns the table and the non-causal leakage per offset.  Each offset is transformed one
-    harmonic at a time into the preallocated table (a second thread gained nothing measurable on
-    a busy 2-core machine and added 10 MB to the peak).
+    Returns the table (``j >= 0`` only: ``g_-j = conj(g_j)``) and the non-causal leakage per
+    offset.  Each offset is transformed one harmonic at a time into the preallocated table (a
+    second thread gained nothing measurable on a busy 2-core machine and added 10 MB to the peak).
     """
     n_pos = q.shape[0] - 1
     n_fft = 2 * n_pos * oversample
-    n_h, n_x = q.shape[1:]
-    g = np.empty((n_h, n_x, n_fft // 2), dtype=complex)
+    n_x = q.shape[2]
+    g = np.empty((j0 + 1, n_x, n_fft // 2), dtype=complex)
     window = _roll_off(np.arange(n_pos + 1) * df, f_max, taper)
 
     noncausal = np.array([_transform_offset(q[:, :, ix], g[:, ix], window, df, n_fft, spacing,
@@ -547,18 +559,22 @@ def _time_table(q, f_max, df, taper, oversample, spacing, step, at_load, j0):
 
 
 def _transform_offset(q, g, window, df, n_fft, spacing, step, j0):
-    """Fill ``g (n_h, n_fft/2)`` with the ``g_j(tau >= 0)`` of one offset's ``q (n_freq, n_h)``.
+    """Fill ``g (J + 1, n_fft/2)`` with the ``g_j(tau >= 0)``, ``j >= 0``, of one offset's ``q``.
+
+    ``q`` is ``(n_freq, 2J + 1)``, ``j = -J..J``, and ``j0 = J``.
 
     Returns the non-causal leakage ``max|G^R(tau < 0)| / max|G^R(tau >= 0)|`` over load
     positions across the bay.  ``step`` is the shear-wave step to split off ``Q_0`` (``None``
     away from the load point).
     """
     n_pos = q.shape[0] - 1
-    n_h, keep = g.shape
+    n_h = q.shape[1]
+    keep = g.shape[1]
     freq = np.arange(n_pos + 1) * df
-    js = np.arange(n_h) - j0
     p = np.linspace(0.0, spacing, 8, endpoint=False)
-    phases = np.exp(-2j * np.pi * np.outer(p, js) / spacing)
+    # exp(-2 pi i j p/L) for j >= 0, doubled for j > 0: Re sum over all j of phase_j g_j
+    pair = np.where(np.arange(j0 + 1) > 0, 2.0, 1.0)
+    phases = np.exp(-2j * np.pi * np.outer(p, np.arange(j0 + 1)) / spacing) * pair
     before = np.zeros((len(p), n_fft - keep))
     term = np.empty_like(before)
     spec = np.zeros(n_fft, dtype=complex)
@@ -575,17 +591,13 @@ def _transform_offset(q, g, window, df, n_fft, spacing, step, j0):
             spec[: n_pos + 1] -= smooth
             spec[n_fft - n_pos:] -= np.conj(smooth[1:])[::-1]
         col = np.fft.ifft(spec) * (n_fft * df)
-        g[jj] = col[:keep]
-        if jj == j0:
-            if step is not None:
-                g[jj] += step * np.exp(-np.arange(keep) / (n_fft * df) / _STEP_DECAY)
-        else:
-            np.conjugate(g[jj], out=g[n_h - 1 - jj])
-        # Re(phase_j col_j) at tau < 0, without forming the complex product; the phases are
-        # conjugate too, so harmonic -j adds the same again.
-        pair = 1.0 if jj == j0 else 2.0
-        before += np.multiply.outer(pair * phases[:, jj].real, col[keep:].real, out=term)
-        before -= np.multiply.outer(pair * phases[:, jj].imag, col[keep:].imag, out=term)
+        g[jj - j0] = col[:keep]
+        if jj == j0 and step is not None:
+            g[0] += step * np.exp(-np.arange(keep) / (n_fft * df) / _STEP_DECAY)
+        # Re(phase_j col_j) at tau < 0, without forming the complex product (harmonic -j adds
+        # the same again: the doubled phases)
+        before += np.multiply.outer(phases[:, jj - j0].real, col[keep:].real, out=term)
+        before -= np.multiply.outer(phases[:, jj - j0].imag, col[keep:].imag, out=term)
     # The truncated spectrum leaks a little response to tau < 0 (Gibbs at the wave fronts):
     # measured over load positions across the bay, relative to the causal peak (in blocks of
     # delays, so that no full-length complex product is formed).
