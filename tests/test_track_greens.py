@@ -190,6 +190,19 @@ def test_refinement_stops_at_the_quadratures_scatter(monkeypatch, scatter):
     assert err < (15 * _WRAP_LEVEL if scatter == 0.0 else 10 * scatter)
 
 
+def test_padding_in_blocks_of_offsets_changes_nothing(monkeypatch):
+    # Many offsets are zero padded a few at a time (bounded memory): one at a time must give the
+    # same table as all at once.
+    import wheelrail.track.greens as greens
+
+    args = dict(speed=C400, offsets=(0.0, 2.5, -2.5), f_max_hz=4000.0, df_hz=2.0, harmonics=4)
+    monkeypatch.setattr(greens.cache, "cached_arrays", lambda kind, inputs, compute: compute())
+    together = wr.rail_greens_function(TRACK, **args)
+    monkeypatch.setattr(greens, "_PADDING_BYTES", 1)
+    one_by_one = wr.rail_greens_function(TRACK, **args)
+    assert np.abs(one_by_one.q - together.q).max() <= 1e-15 * np.abs(together.q).max()
+
+
 def _taper(f, start, stop):
     w = np.ones_like(f)
     band = (f > start) & (f < stop)

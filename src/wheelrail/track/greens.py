@@ -72,6 +72,7 @@ _NOISE_LEVEL = 10 * _WRAP_LEVEL
 _COARSEST_HZ = 16.0  # coarsest frequency step tried first
 _EDGE_BAND = 50.0  # Hz below f_max where Q_j is computed on the fine grid directly
 _BAND_HZ = 500.0  # about the spacing of the frequency windows that choose their own step
+_PADDING_BYTES = 64 * 2**20  # size of the zero-padded time functions transformed at once
 # Wrap-around at the requested df_hz beyond which G^R is refused (mostly aliased response).
 _LEAKAGE_BOUND = 1e-3
 _MOST_PROBED = 4096  # frequencies computed at most to find a step that would do
@@ -462,14 +463,20 @@ def _padded_windows(q: np.ndarray, bands: np.ndarray, steps: np.ndarray) -> np.n
             out += q * bands[members].sum(axis=0)[:, None, None]
             continue
         n_c = n_pos // ratio
-        padded = np.zeros((2 * n_pos,) + q.shape[1:], dtype=complex)
-        for b in members:
-            g_c = _transform_to_time(q[::ratio] * bands[b, ::ratio, None, None])
-            split = _decay(g_c)[1]
-            padded[:split] += g_c[:split]
-            padded[2 * n_pos - (2 * n_c - split):] += g_c[split:]
-        out += scipy.fft.fft(padded, axis=0, overwrite_x=True,
-                             workers=numba.get_num_threads())[: n_pos + 1] / (2 * n_c)
+        coarse = [_transform_to_time(q[::ratio] * bands[b, ::ratio, None, None])
+                  for b in members]
+        splits = [_decay(g_c)[1] for g_c in coarse]
+        # the fine period in blocks of offsets, so that its copy stays small
+        block = max(1, _PADDING_BYTES // (32 * n_pos * q.shape[1]))
+        for lo in range(0, q.shape[2], block):
+            part = slice(lo, min(lo + block, q.shape[2]))
+            padded = np.zeros((2 * n_pos, q.shape[1], part.stop - lo), dtype=complex)
+            for g_c, split in zip(coarse, splits, strict=True):
+                padded[:split] += g_c[:split, :, part]
+                padded[2 * n_pos - (2 * n_c - split):] += g_c[split:, :, part]
+            out[:, :, part] += scipy.fft.fft(padded, axis=0, overwrite_x=True,
+                                             workers=numba.get_num_threads())[: n_pos + 1] / (
+                2 * n_c)
     return out
 
 
