@@ -394,7 +394,7 @@ def _spectrum(track, speed, offsets, f_max, df, harmonics, quad, step, at_load):
     level = levels.max()
     if level > _LEAKAGE_BOUND:
         fill(np.arange(n_pos + 1))
-        level = _wrap_around(q, df, f_max)[0]
+        level = _wrap_around(q, df, f_max)
     if level > _LEAKAGE_BOUND:
         enough = _decayed_step(track, speed, offsets, f_max, df, harmonics, quad, q, step,
                                at_load)
@@ -417,9 +417,10 @@ def _spectrum(track, speed, offsets, f_max, df, harmonics, quad, step, at_load):
 def _bands(freq: np.ndarray, f_max: float) -> np.ndarray:
     """Windows ``w_b(f)`` over ``0 <= f <= f_max`` that add up to 1, shape ``(n_b, n_freq)``.
 
-    ``cos^2`` bells centred on ``b*width`` and reaching to the next centres, ``width`` about
-    ``_BAND_HZ``: smooth enough that a window's own time extent (about ``1/width``) is short
-    beside the decay of the response it selects.
+    Bells ``1 - S(|f/width - b|)`` of the smooth step ``S`` (:func:`_smooth_step`), centred on
+    ``b*width`` and reaching to the next centres, ``width`` about ``_BAND_HZ``: smooth enough
+    that a window's own time extent (about ``1/width``) is short beside the decay of the
+    response it selects.
     """
     parts = max(1, round(f_max / _BAND_HZ))
     width = f_max / parts
@@ -496,16 +497,15 @@ def _transform_to_time(q: np.ndarray) -> np.ndarray:
         2 * n_pos)
 
 
-def _wrap_around(q: np.ndarray, df: float, f_max: float):
+def _wrap_around(q: np.ndarray, df: float, f_max: float) -> float:
     """Measure how far the time functions of ``Q_j`` on a grid of step ``df`` are from decayed.
 
     Returns the smallest envelope level (over where to cut the period) before they wrap around,
-    relative to its peak, and the sample at which to cut.
+    relative to its peak.
     """
     window = _edge_window(np.arange(q.shape[0]) * df, f_max)
     g = _transform_to_time(q * window[:, None, None])
-    level, split = _decay(g)
-    return level / np.abs(g).max(), split
+    return _decay(g)[0] / np.abs(g).max()
 
 
 def _decay(g: np.ndarray) -> tuple[float, int]:
@@ -541,7 +541,7 @@ def _decayed_step(track, speed, offsets, f_max, df, harmonics, quad, q, step, at
         finer = np.empty((2 * len(q) - 1,) + q.shape[1:], dtype=complex)
         finer[::2], finer[1::2] = q, mid
         q = finer
-        if _wrap_around(q, df, f_max)[0] <= 0.1 * _LEAKAGE_BOUND:
+        if _wrap_around(q, df, f_max) <= 0.1 * _LEAKAGE_BOUND:
             return df
     return None
 
