@@ -63,7 +63,7 @@ timed("moving._integrand",
       lambda: moving._integrand(100.0, 1.0, js, e, params, cs, sn, 2, re[0], im[0]))
 timed("moving._panel", lambda: moving._panel(100.0, 0.0, 1.0, js, np.zeros(1), np.ones(1, np.int64),
                                              e, params, cs, sn, 2, 4.0, np.zeros((30, 5)),
-                                             np.zeros((8, 5)), np.zeros((4, 15)),
+                                             np.zeros((8, 5)), np.zeros((5, 15)),
                                              np.zeros((5, 1), complex)))
 timed("moving._kernel (and the first call)",
       lambda: moving.moving_harmonics(track, 10.0, [1.0, 2.0], (0.0,), 2))

@@ -121,7 +121,7 @@ def test_filon_weights_integrate_each_rules_polynomials_times_the_oscillation_ex
     # 15 nodes) and 6 (Gauss's 7).  Reference: a 120-point Gauss-Legendre rule while theta <= 60
     # (exact to rounding), beyond it integration by parts, I_n = [t^n e^{i theta t}/(i theta)]
     # - n/(i theta) I_{n-1} (stable for theta > n).
-    weights = np.empty((4, 15))
+    weights = np.empty((5, 15))
     moving._filon_weights(theta, weights)
     kronrod = weights[0] + 1j * weights[1]
     gauss = weights[2] + 1j * weights[3]

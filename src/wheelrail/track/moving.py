@@ -394,8 +394,9 @@ def _panel(Om, a, b, shift, distances, sides, e, params, cos_e, sin_e, j0, filon
     ``C = sum Wi*re``, ``D = sum Wr*im`` give ``(A - B) + i*(C + D)`` at ``+|x'|`` and, the
     weights being conjugate there, ``(A + B) + i*(D - C)`` at ``-|x'|``, so a pair of offsets
     ``+-x'`` costs one.  The Gauss sums run over the Gauss rule's own seven nodes.
-    ``values`` (``(30, n_j)``), ``sums`` (``(8, n_j)``) and ``weights`` (``(4, 15)``: the
-    Kronrod ``Wr``, ``Wi``, then the Gauss ones, 0 at the Kronrod-only nodes) are working space.
+    ``values`` (``(30, n_j)``), ``sums`` (``(8, n_j)``) and ``weights`` (``(5, 15)``: the
+    Kronrod ``Wr``, ``Wi``, then the Gauss ones, 0 at the Kronrod-only nodes, and a row for
+    :func:`_filon_weights`) are working space.
     """
     mid = 0.5 * (a + b)
     half = 0.5 * (b - a)
@@ -453,9 +454,10 @@ def _filon_weights(theta, weights):
     (Filon's method): with the Legendre coefficients of the node polynomials (``_LAGRANGE_*``)
     and ``int P_k(t) exp(i*theta*t) dt = 2 i^k j_k(theta)`` (spherical Bessel functions), the
     weight of node ``i`` is ``sum_k C[k, i] 2 i^k j_k(theta)``.  Rows of ``weights``: Kronrod
-    real and imaginary parts, Gauss real and imaginary parts (at the odd nodes, 0 elsewhere).
+    real and imaginary parts, Gauss real and imaginary parts (at the odd nodes, 0 elsewhere),
+    then the ``j_k(theta)`` (working space).
     """
-    bessel = np.empty(15)
+    bessel = weights[4]
     _spherical_bessel(theta, bessel)
     for i in range(15):
         wr = 0.0
@@ -544,7 +546,7 @@ def _kernel(first, stride, omega, edges, rtol, max_bisections, filon, js, offset
     capacity = n_initial + max_bisections + 1
     values = np.empty((30, n_j))
     sums = np.empty((8, n_j))
-    weights = np.empty((4, 15))
+    weights = np.empty((5, 15))
     lo = np.empty(capacity)
     hi = np.empty(capacity)
     err = np.empty(capacity)
