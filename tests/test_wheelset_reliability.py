@@ -106,6 +106,9 @@ def test_ctrl_c_still_interrupts_after_a_cold_build(tmp_path):
     script = textwrap.dedent(
         """
         import os, signal, time
+        # (a child of a busy test worker can start with SIGINT ignored, inherited from the
+        # worker: start from Python's own handler, so that only the build is under test)
+        signal.signal(signal.SIGINT, signal.default_int_handler)
         import wheelrail as wr
         ws = wr.Wheelset.paper()
         ws.natural_frequencies()  # builds the FE model: mesh (gmsh), matrices, reduction
