@@ -3,9 +3,11 @@
 The reference against which ``tests/test_track_greens.py`` measures the error of the default
 build: every 0.5 Hz frequency computed directly (no coarse grids, no zero padding) with the
 wavenumber quadrature converged far beyond its default (``rtol = 1e-7`` on 0.5 rad/m initial
-panels: its own error is about 1e-7 of the driving-point peak), then transformed to time exactly as
-the build does.  Same layout as ``rail_greens_before_issue10.npz``.  Run from this folder:
-``python make_rail_greens_converged.py`` (about 2 minutes on 2 cores).
+panels, the plain Gauss-Kronrod rule without Filon weights, so that the reference does not share
+them with the build it checks: its own error is about 4e-9 of the driving-point peak against
+``rtol = 1e-9`` on 0.25 rad/m), then transformed to time exactly as the build does.  Same
+layout as ``rail_greens_before_issue10.npz``.  Run from this folder:
+``python make_rail_greens_converged.py`` (about 80 s on 2 cores).
 """
 
 from pathlib import Path
@@ -21,7 +23,7 @@ SPEED = 400 / 3.6
 OFFSETS = (0.0, 2.5, -2.5)
 LOAD_POSITIONS = (0.0, 0.1, 0.2, 0.325, 0.5)
 F_MAX, DF, HARMONICS, OVERSAMPLE, TAPER = 4000.0, 0.5, 15, 4, 0.05
-QUADRATURE = Quadrature(rtol=1e-7, panel_width=0.5, max_bisections=50000)
+QUADRATURE = Quadrature(rtol=1e-7, panel_width=0.5, max_bisections=50000, filon_from=np.inf)
 
 
 def main() -> None:
