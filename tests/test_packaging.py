@@ -70,7 +70,9 @@ def test_every_import_is_declared_and_every_dependency_imported():
 def test_version_has_one_source():
     assert PYPROJECT["project"]["dynamic"] == ["version"]
     assert "version" not in PYPROJECT["project"]
-    assert PYPROJECT["tool"]["hatch"]["version"]["path"] == "src/wheelrail/__init__.py"
+    # the leaf module every other module reads the version from (no import back up the package)
+    assert PYPROJECT["tool"]["hatch"]["version"]["path"] == "src/wheelrail/_version.py"
+    assert "__version__ =" not in (REPO / "src" / "wheelrail" / "__init__.py").read_text()
     assert re.fullmatch(r"\d+\.\d+\.\d+(\S*)", wheelrail.__version__)
     assert not re.search(r"^version:", (REPO / "CITATION.cff").read_text(), re.MULTILINE)
 

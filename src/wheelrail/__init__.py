@@ -9,6 +9,7 @@ Green's functions of Eqs. 4 and 6).  The paper's parameters and constants are in
 """
 
 from . import paper
+from ._version import __version__
 from .contact import hertz_compression, hertz_constant, hertz_stiffness
 from .excitation import (
     Excitation,
@@ -29,8 +30,6 @@ from .steady import steady_state
 from .track import RailGreensFunction, rail_greens_function, track_receptance
 from .track.params import Ballast, Pad, PadTable, Rail, Sleeper, Track
 from .wheelset import Wheelset, wheelset_greens_functions, wheelset_receptance
-
-__version__ = "0.1.0"
 
 __all__ = [
     "__version__",

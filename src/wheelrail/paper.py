@@ -14,16 +14,7 @@ from types import MappingProxyType
 
 import numpy as np
 
-
-def kmh_to_ms(speed_kmh: float) -> float:
-    """Speed in m/s from a speed in km/h."""
-    return float(speed_kmh) / 3.6
-
-
-def ms_to_kmh(speed_ms: float) -> float:
-    """Speed in km/h from a speed in m/s."""
-    return float(speed_ms) * 3.6
-
+from .units import kmh_to_ms
 
 # ---- Table 1: the slab track (half track, one rail) -------------------------------------------
 #: Table 1, laid out as a track is written to TOML: rail, pad and the fastener spacing ``L``.
