@@ -12,7 +12,7 @@ import wheelrail as wr
 from wheelrail.contact import hertz_constant
 from wheelrail.excitation import Excitation
 from wheelrail.steady import solve_harmonics, steady_state
-from wheelrail.track.greens import _roll_off
+from wheelrail.track.greens import band_limit
 from wheelrail.track.moving import moving_harmonics
 
 TRACK = wr.Track.paper()
@@ -80,7 +80,7 @@ def test_rail_displacement_equals_direct_synthesis_with_the_moving_receptance():
     om = omega[inside]
     # The same quadrature as the solver sees (its accuracy depends on the set of offsets).
     q = moving_harmonics(TRACK, SPEED, om, sc.offsets, sc.harmonics)
-    rho = _roll_off(np.abs(om) / (2 * math.pi), sc.f_max_hz, 0.05)
+    rho = band_limit(np.abs(om) / (2 * math.pi), sc.f_max_hz, 0.05)
     js = np.arange(-sc.harmonics, sc.harmonics + 1)
     t = np.array([0.0013, 0.0177, 0.0402])
     got = harm.evaluate(t)

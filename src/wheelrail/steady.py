@@ -52,7 +52,7 @@ from . import cache
 from .contact import hertz_constant, hertz_stiffness
 from .excitation import Excitation, irregularity
 from .scenario import Scenario
-from .track.greens import _roll_off
+from .track.greens import band_limit
 from .track.moving import Quadrature, moving_harmonics
 from .wheelset import wheelset_greens_functions
 from .wheelset.modal import rigid_receptance
@@ -61,7 +61,6 @@ if TYPE_CHECKING:
     import xarray as xr
 
 _SCHEMA = 1  # bump when the meaning of the cached rail table changes
-_TAPER = 0.05  # the rail Green's function's default roll-off (wheelrail.track.greens)
 _MAX_BAYS = 2000  # longest rail period searched for, in sleeper bays
 _PERIOD_RTOL = 1e-6  # an irregularity repeats if two periods differ by less than this (relative)
 
@@ -315,7 +314,7 @@ class _RailLines:
         # Q_l(-Omega) = conj(Q_{-l}(Omega)): the response to a real load is real.
         neg = omega[inside] < 0
         q[neg] = np.conj(q[neg][:, ::-1, :])
-        out[inside] = q * _roll_off(f[inside], self.f_max_hz, _TAPER)[:, None, None]
+        out[inside] = q * band_limit(f[inside], self.f_max_hz)[:, None, None]
         return out
 
 

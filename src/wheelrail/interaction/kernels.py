@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._validate import finite_array
-from ..track.greens import RailGreensFunction, _keys_cubic
+from ..track.greens import RailGreensFunction, keys_cubic
 from ..wheelset.modal import WheelsetGreensFunctions
 from .convolution import wheel_convolution
 
@@ -60,7 +60,7 @@ def rail_weights(gf: RailGreensFunction, offset: float, dt: float, n_lags: int) 
         u, wu = _nodes(r)
         # Stencil of each node over the samples base-1 .. base+r+2 (Keys' weights, from the
         # interpolator itself applied to unit samples).
-        taps = _keys_cubic(np.eye(r + 4), 1.0 + u * r)  # (nodes, r + 4)
+        taps = keys_cubic(np.eye(r + 4), 1.0 + u * r)  # (nodes, r + 4)
         stencil_f = (wu * (1.0 - u) * dt) @ taps
         stencil_r = (wu * u * dt) @ taps
         falling = np.empty((table.shape[0], n_lags), dtype=complex)

@@ -83,6 +83,10 @@ _LARGEST_TABLE = 4 * 2**30  # bytes
 _STEP_DECAY = 2e-3  # s, decay time of the analytic step split off the coincident-point response
 
 
+#: Fraction of ``f_max_hz`` below it over which the rail's spectra roll off (:func:`band_limit`).
+BAND_TAPER = 0.05
+
+
 def _shear_step(track: Track) -> float:
     """Jump of the point impulse response at 0+, m/(N s): the shear wave of a Timoshenko rail."""
     return 0.5 / math.sqrt(track.rail.mass_per_length * track.rail.shear_stiffness)
@@ -163,7 +167,7 @@ class RailGreensFunction:
                 f"{self.df_hz} resolves only {self.tau_max:.4g} s; use df_hz <= "
                 f"{0.5 / tau.max():.4g}"
             )
-        out = _keys_cubic(self.g[:, self.offset_index(offset), :], tau / self.tau_step)
+        out = keys_cubic(self.g[:, self.offset_index(offset), :], tau / self.tau_step)
         return np.where((tau < 0)[..., None], 0.0, out)
 
     def __call__(self, offset: float, load_position, tau) -> np.ndarray:
@@ -206,7 +210,7 @@ def rail_greens_function(
     harmonics: int = 15,
     duration: float | None = None,
     oversample: int = 4,
-    taper: float = 0.05,
+    taper: float = BAND_TAPER,
     quadrature: Quadrature | None = None,
 ) -> RailGreensFunction:
     """Compute (or load from the cache) the rail's time-domain moving Green's function.
@@ -557,7 +561,7 @@ def _time_table(q, f_max, df, taper, oversample, spacing, step, at_load, j0):
     n_fft = 2 * n_pos * oversample
     n_x = q.shape[2]
     g = np.empty((j0 + 1, n_x, n_fft // 2), dtype=complex)
-    window = _roll_off(np.arange(n_pos + 1) * df, f_max, taper)
+    window = band_limit(np.arange(n_pos + 1) * df, f_max, taper)
 
     noncausal = np.array([_transform_offset(q[:, :, ix], g[:, ix], window, df, n_fft, spacing,
                                             step if ix in at_load else None, j0)
@@ -614,8 +618,12 @@ def _transform_offset(q, g, window, df, n_fft, spacing, step, j0):
     return np.abs(before).max() / after
 
 
-def _roll_off(freq: np.ndarray, f_max: float, taper: float) -> np.ndarray:
-    """1 below ``(1 - taper)*f_max``, ``cos^2`` down to 0 at ``f_max``."""
+def band_limit(freq: np.ndarray, f_max: float, taper: float = BAND_TAPER) -> np.ndarray:
+    """Return the rail spectra's band limit: 1 below ``(1 - taper)*f_max``, ``cos^2`` to 0 at it.
+
+    Shared by the rail Green's function's time table and the steady-state solver, so the two
+    see the same band-limited rail.
+    """
     w = np.ones_like(freq)
     if taper > 0:
         start = (1.0 - taper) * f_max
@@ -624,7 +632,7 @@ def _roll_off(freq: np.ndarray, f_max: float, taper: float) -> np.ndarray:
     return w
 
 
-def _keys_cubic(table: np.ndarray, position: np.ndarray) -> np.ndarray:
+def keys_cubic(table: np.ndarray, position: np.ndarray) -> np.ndarray:
     """Keys' cubic convolution of rows of ``table (n_h, n)`` at fractional sample ``position``.
 
     Returns shape ``position.shape + (n_h,)``; positions below 0 or beyond the table use the end
