@@ -139,7 +139,7 @@ def test_round_trip_and_keys(folder):
 def test_key_includes_the_package_version(folder, monkeypatch):
     compute = _Compute()
     cache.cached_arrays("demo", {"x": 1.0}, compute)
-    monkeypatch.setattr(wheelrail, "__version__", wheelrail.__version__ + ".post1")
+    monkeypatch.setattr(wheelrail._version, "__version__", wheelrail.__version__ + ".post1")
     cache.cached_arrays("demo", {"x": 1.0}, compute)
     assert compute.calls == 2
 

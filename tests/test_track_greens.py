@@ -41,6 +41,25 @@ def test_real_causal_and_cached(coarse, monkeypatch):
     assert np.array_equal(again.g, coarse.g)
 
 
+def test_the_table_key_names_the_cache_entry_and_only_equal_arguments_share_it(coarse):
+    import hashlib
+
+    from wheelrail import cache
+    from wheelrail.track import rail_table_key
+
+    key = rail_table_key(TRACK, speed=C400, offsets=[0, 2.5], f_max_hz=4000.0, df_hz=8.0,
+                         harmonics=8)
+    digest = hashlib.sha256(key.encode()).hexdigest()[:32]
+    assert (cache.cache_dir() / f"rail-greens-{digest}.npz").is_file()  # the entry coarse made
+    for change in ({"speed": C400 * 0.99}, {"offsets": (0.0,)}, {"harmonics": 9},
+                   {"df_hz": 4.0}, {"track": wr.Track.ballasted()}):
+        args = {"track": TRACK, "speed": C400, "offsets": (0.0, 2.5), "f_max_hz": 4000.0,
+                "df_hz": 8.0, "harmonics": 8} | change
+        assert rail_table_key(args.pop("track"), **args) != key, change
+    with pytest.raises(ValueError, match="harmonics"):
+        rail_table_key(TRACK, speed=C400, harmonics=-1)
+
+
 def test_spectrum_of_the_green_function_is_the_receptance(coarse):
     # Forward transform of the causal G^R at fixed p, on the table's own frequency grid.
     p = 0.2

@@ -41,6 +41,8 @@ from typing import Any
 import numpy as np
 import platformdirs
 
+from . import _version
+
 ENV_VAR = "WHEELRAIL_CACHE_DIR"
 
 #: Version of the entry layout (key and checksum stored beside the arrays); part of every key.
@@ -142,14 +144,14 @@ def cached_arrays(
     folder = cache_dir()
     if folder is None:
         return {k: np.asarray(v) for k, v in compute().items()}
-    key_text = _key_text(kind, inputs)
-    path = folder / f"{kind}-{hashlib.sha256(key_text.encode()).hexdigest()[:32]}.npz"
-    stored = _load_verified(path, key_text)
+    text = key_text(kind, inputs)
+    path = folder / f"{kind}-{hashlib.sha256(text.encode()).hexdigest()[:32]}.npz"
+    stored = _load_verified(path, text)
     if stored is not None:
         return stored
     arrays = {k: np.asarray(v) for k, v in compute().items()}
     try:
-        _store(path, key_text, arrays)
+        _store(path, text, arrays)
     except OSError as err:
         _warn_unusable(folder, err)
     return arrays
@@ -194,10 +196,9 @@ def clear_cache() -> tuple[int, int]:
     return removed, freed
 
 
-def _key_text(kind: str, inputs: Mapping) -> str:
-    from . import __version__  # at call time: this module is imported while the package loads
-
-    key = {"layout": _LAYOUT, "version": __version__, "kind": kind, "inputs": inputs}
+def key_text(kind: str, inputs: Mapping) -> str:
+    """Return the text a table of ``kind`` for ``inputs`` is keyed by (equal text, same table)."""
+    key = {"layout": _LAYOUT, "version": _version.__version__, "kind": kind, "inputs": inputs}
     return json.dumps(key, sort_keys=True, default=_default)
 
 

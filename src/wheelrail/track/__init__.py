@@ -4,10 +4,11 @@ Public surface: the parameters :class:`Rail`, :class:`Pad` (with a measured :cla
 :class:`Sleeper`, :class:`Ballast` and :class:`Track`;
 :func:`track_receptance` (stationary and moving-load receptances) and
 :func:`rail_greens_function`, which returns a :class:`RailGreensFunction` (the time-domain moving
-Green's function ``G^R``), computed with the wavenumber :class:`Quadrature`.
+Green's function ``G^R``), computed with the wavenumber :class:`Quadrature` and keyed by
+:func:`rail_table_key`.
 """
 
-from .api import RailGreensFunction, rail_greens_function, track_receptance
+from .api import RailGreensFunction, rail_greens_function, rail_table_key, track_receptance
 from .moving import Quadrature
 from .params import Ballast, Pad, PadTable, Rail, Sleeper, Track
 
@@ -21,5 +22,6 @@ __all__ = [
     "Sleeper",
     "Track",
     "rail_greens_function",
+    "rail_table_key",
     "track_receptance",
 ]

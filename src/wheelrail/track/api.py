@@ -6,12 +6,12 @@ import numpy as np
 
 from .. import paper
 from .._validate import finite_array, integer, non_negative
-from .greens import RailGreensFunction, rail_greens_function
+from .greens import RailGreensFunction, rail_greens_function, rail_table_key
 from .moving import load_phases, moving_harmonics
 from .params import Track
 from .stationary import stationary_receptance
 
-__all__ = ["RailGreensFunction", "rail_greens_function", "track_receptance"]
+__all__ = ["RailGreensFunction", "rail_greens_function", "rail_table_key", "track_receptance"]
 
 
 def track_receptance(

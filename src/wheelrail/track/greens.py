@@ -83,6 +83,8 @@ _LARGEST_TABLE = 4 * 2**30  # bytes
 _STEP_DECAY = 2e-3  # s, decay time of the analytic step split off the coincident-point response
 
 
+_CACHE_KIND = "rail-greens"
+
 #: Fraction of ``f_max_hz`` below it over which the rail's spectra roll off (:func:`band_limit`).
 BAND_TAPER = 0.05
 
@@ -243,6 +245,67 @@ def rail_greens_function(
     by zero padding in time (see :attr:`RailGreensFunction.band_df_hz`): the lightly damped
     vibrations below about 1.5 kHz ring longest and need the finest grid.
     """
+    quad = quadrature or Quadrature()
+    inputs = _table_inputs(track, speed, offsets, f_max_hz, df_hz, harmonics, duration, oversample,
+                           taper, quad)
+    speed, offsets, f_max_hz, df_hz, harmonics, oversample, taper = (
+        inputs[k] for k in ("speed", "offsets", "f_max_hz", "df_hz", "harmonics", "oversample",
+                            "taper"))
+
+    def compute():
+        step = _shear_step(track)
+        at_load = [i for i, x in enumerate(offsets) if x == 0.0]
+        j0 = harmonics
+        q, evaluations, band_df = _spectrum(track, speed, offsets, f_max_hz, df_hz,
+                                                harmonics, quad, step, at_load)
+        g, noncausal = _time_table(q, f_max_hz, df_hz, taper, oversample,
+                                   track.sleeper_spacing, step, at_load, j0)
+        return {"q": q, "g": g, "noncausal": noncausal, "evaluations": evaluations,
+                "band_df_hz": band_df}
+
+    table = cache.cached_arrays(_CACHE_KIND, inputs, compute)
+    return RailGreensFunction(
+        track=track,
+        speed=speed,
+        offsets=offsets,
+        f_max_hz=f_max_hz,
+        df_hz=df_hz,
+        harmonics=harmonics,
+        tau_step=1.0 / (2.0 * f_max_hz * oversample),
+        g=table["g"],
+        q=table["q"],
+        noncausal=table["noncausal"],
+        evaluations=int(table["evaluations"]),
+        band_df_hz=tuple(float(x) for x in table["band_df_hz"]),
+    )
+
+
+def rail_table_key(
+    track: Track,
+    *,
+    speed: float,
+    offsets=(0.0,),
+    f_max_hz: float = 4000.0,
+    df_hz: float = 0.5,
+    harmonics: int = 15,
+    oversample: int = 4,
+    taper: float = BAND_TAPER,
+    quadrature: Quadrature | None = None,
+) -> str:
+    """Return the key of the table :func:`rail_greens_function` builds for these arguments.
+
+    Equal keys mean the same table (and the same cache entry): a parameter study groups its
+    runs by it, so that each table is computed once.  The arguments are checked as
+    :func:`rail_greens_function` checks them.
+    """
+    inputs = _table_inputs(track, speed, offsets, f_max_hz, df_hz, harmonics, None, oversample,
+                           taper, quadrature or Quadrature())
+    return cache.key_text(_CACHE_KIND, inputs)
+
+
+def _table_inputs(track, speed, offsets, f_max_hz, df_hz, harmonics, duration, oversample, taper,
+                  quad) -> dict:
+    """Check the arguments of :func:`rail_greens_function`; return them as the table's inputs."""
     if not isinstance(track, Track):
         raise ValueError(f"track must be a wheelrail.Track, got {type(track).__name__}")
     speed = non_negative("speed", speed, "m/s")
@@ -281,8 +344,7 @@ def rail_greens_function(
             f"df_hz = {df_hz} Hz resolves delays up to {0.5 / df_hz:.4g} s only, but duration = "
             f"{duration} s was requested; use df_hz <= {0.5 / duration:.4g}"
         )
-    quad = quadrature or Quadrature()
-    inputs = {
+    return {
         "schema": _SCHEMA,
         "track": track.to_dict(),
         "speed": speed,
@@ -294,33 +356,6 @@ def rail_greens_function(
         "taper": float(taper),
         "quadrature": quad.__dict__,
     }
-
-    def compute():
-        step = _shear_step(track)
-        at_load = [i for i, x in enumerate(offsets) if x == 0.0]
-        j0 = harmonics
-        q, evaluations, band_df = _spectrum(track, speed, offsets, f_max_hz, df_hz,
-                                                harmonics, quad, step, at_load)
-        g, noncausal = _time_table(q, f_max_hz, df_hz, taper, oversample,
-                                   track.sleeper_spacing, step, at_load, j0)
-        return {"q": q, "g": g, "noncausal": noncausal, "evaluations": evaluations,
-                "band_df_hz": band_df}
-
-    table = cache.cached_arrays("rail-greens", inputs, compute)
-    return RailGreensFunction(
-        track=track,
-        speed=speed,
-        offsets=offsets,
-        f_max_hz=f_max_hz,
-        df_hz=df_hz,
-        harmonics=harmonics,
-        tau_step=1.0 / (2.0 * f_max_hz * oversample),
-        g=table["g"],
-        q=table["q"],
-        noncausal=table["noncausal"],
-        evaluations=int(table["evaluations"]),
-        band_df_hz=tuple(float(x) for x in table["band_df_hz"]),
-    )
 
 
 def _step_spectrum(step: float, freq: np.ndarray) -> np.ndarray:
