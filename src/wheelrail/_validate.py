@@ -1,9 +1,10 @@
 """Parameter checks shared by every parameter object and public entry point.
 
-Each check raises ``ValueError`` that names the offending field and says what would work, so a
-bad input never reaches the numerics (where it would come back as NaN or a silently wrong curve).
-A number must be a real number: ``True``, strings, ``None`` and lists are refused with the field's
-name rather than converted (``float("1e3")`` or ``float(True)`` would hide a typing mistake).
+Each check names the offending field and says what would work, so a bad input never reaches the
+numerics (where it would come back as NaN or a silently wrong curve): a value of the wrong type
+raises :class:`ArgumentTypeError` (a ``TypeError``), a wrong value ``ValueError``.  A number must
+be a real number: ``True``, strings, ``None`` and lists are refused with the field's name rather
+than converted (``float("1e3")`` or ``float(True)`` would hide a typing mistake).
 """
 
 from __future__ import annotations
@@ -13,6 +14,28 @@ from collections.abc import Iterable
 from numbers import Integral, Real
 
 import numpy as np
+
+
+class ArgumentTypeError(TypeError, ValueError):
+    """A field or argument of the wrong type.
+
+    A ``TypeError``, as Python users expect; it is also a ``ValueError`` because wheelrail
+    raised ``ValueError`` for every bad input before it told the two apart, and code that
+    catches that must keep working.
+    """
+
+
+def instance(name: str, value, kind: type | tuple[type, ...], example: str = ""):
+    """Return ``value`` if it is an instance of ``kind``, else raise naming ``name``.
+
+    ``example`` shows how to make a right one (e.g. ``"wr.Track.paper()"``).
+    """
+    if not isinstance(value, kind):
+        kinds = kind if isinstance(kind, tuple) else (kind,)
+        wanted = " or ".join(k.__name__ for k in kinds)
+        hint = f" (e.g. {example})" if example else ""
+        raise ArgumentTypeError(f"{name} must be a {wanted}{hint}, got {type(value).__name__}")
+    return value
 
 
 def number(name: str, value, unit: str = "") -> float:
@@ -28,7 +51,7 @@ def number(name: str, value, unit: str = "") -> float:
         Its unit, quoted in the message.
     """
     if isinstance(value, bool | np.bool_) or not isinstance(value, Real):
-        raise ValueError(
+        raise ArgumentTypeError(
             f"{name} must be a number{_unit(unit)}, got {type(value).__name__} {value!r}"
         )
     return float(value)
@@ -69,7 +92,7 @@ def in_range(name: str, value, low: float, high: float, unit: str = "") -> float
 def integer(name: str, value, minimum: int, maximum: int | None = None) -> int:
     """Return ``value`` as int if it is an integer (not a bool) in ``[minimum, maximum]``."""
     if isinstance(value, bool | np.bool_) or not isinstance(value, Integral):
-        raise ValueError(f"{name} must be an integer, got {type(value).__name__} {value!r}")
+        raise ArgumentTypeError(f"{name} must be an integer, got {type(value).__name__} {value!r}")
     v = int(value)
     if v < minimum or (maximum is not None and v > maximum):
         upper = "" if maximum is None else f" and <= {maximum}"
@@ -80,7 +103,9 @@ def integer(name: str, value, minimum: int, maximum: int | None = None) -> int:
 def boolean(name: str, value) -> bool:
     """Return ``value`` if it is ``True`` or ``False``, else raise naming ``name``."""
     if not isinstance(value, bool | np.bool_):
-        raise ValueError(f"{name} must be true or false, got {type(value).__name__} {value!r}")
+        raise ArgumentTypeError(
+            f"{name} must be true or false, got {type(value).__name__} {value!r}"
+        )
     return bool(value)
 
 
@@ -99,7 +124,9 @@ def finite_array(name: str, values, unit: str = "") -> np.ndarray:
     if arr.dtype == bool or not (
         np.issubdtype(arr.dtype, np.integer) or np.issubdtype(arr.dtype, np.floating)
     ):
-        raise ValueError(f"{name} must be numbers{_unit(unit)}, got {arr.dtype} values {values!r}")
+        raise ArgumentTypeError(
+            f"{name} must be numbers{_unit(unit)}, got {arr.dtype} values {values!r}"
+        )
     arr = arr.astype(float)
     if not np.all(np.isfinite(arr)):
         raise ValueError(f"{name} must contain only finite numbers{_unit(unit)}")

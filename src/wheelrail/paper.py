@@ -14,7 +14,9 @@ from types import MappingProxyType
 
 import numpy as np
 
-from .units import kmh_to_ms
+# the conversions the paper's speeds are stated in, re-exported for readers of this module
+from .units import kmh_to_ms as kmh_to_ms
+from .units import ms_to_kmh as ms_to_kmh
 
 # ---- Table 1: the slab track (half track, one rail) -------------------------------------------
 #: Table 1, laid out as a track is written to TOML: rail, pad and the fastener spacing ``L``.
