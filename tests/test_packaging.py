@@ -11,6 +11,7 @@ import importlib.metadata
 import json
 import os
 import re
+import site
 import subprocess
 import sys
 import tomllib
@@ -125,6 +126,20 @@ def test_missing_ema_extra_says_what_to_install(monkeypatch, tmp_path):
     with pytest.raises(ImportError, match=re.escape("pip install 'wheelrail[ema]'")):
         identify_modes(grid, table.receptance(grid))
 
+def _see_the_running_environment(python: Path) -> None:
+    """Let the venv of ``python`` import the packages of the environment running the tests.
+
+    ``venv --system-site-packages`` would show the base interpreter's packages, which are not
+    this environment's when the tests run in a virtual environment.  The paths are appended as
+    plain ``.pth`` lines, so the ``.pth`` files inside them (the editable install of this source
+    tree among them) are not run: the venv sees the dependencies, not the source tree.
+    """
+    inner = _run([str(python), "-c", "import site; print(site.getsitepackages()[0])"],
+                 cwd=python.parent, env=None).stdout.strip()
+    outer = [*site.getsitepackages(), site.getusersitepackages()]
+    (Path(inner) / "_running_environment.pth").write_text("\n".join(outer) + "\n")
+
+
 def _run(args, *, cwd, env, check=True, timeout=600):
     result = subprocess.run(args, cwd=cwd, env=env, capture_output=True, text=True,
                             timeout=timeout)
@@ -153,9 +168,9 @@ def test_wheel_installs_and_runs_on_its_own(tmp_path):
     assert f"Version: {wheelrail.__version__}\n" in metadata.decode()
 
     # a fresh environment that sees the installed dependencies but not this source tree
-    _run([sys.executable, "-m", "venv", "--system-site-packages", "--without-pip", str(venv)],
-         cwd=tmp_path, env=env)
+    _run([sys.executable, "-m", "venv", "--without-pip", str(venv)], cwd=tmp_path, env=env)
     python = venv / "bin" / "python"
+    _see_the_running_environment(python)
     _run([sys.executable, "-m", "pip", "--python", str(python), "install", "--no-deps",
           "--no-index", str(wheel)], cwd=elsewhere, env=env)
     where = _run([str(python), "-c", "import wheelrail; print(wheelrail.__file__)"],
