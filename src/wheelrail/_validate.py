@@ -133,5 +133,11 @@ def finite_array(name: str, values, unit: str = "") -> np.ndarray:
     return arr
 
 
+def prefixed(where: str, exc: ValueError) -> ValueError:
+    """Return ``exc`` with ``where`` before its message, of the same kind (type or value)."""
+    kind = ArgumentTypeError if isinstance(exc, ArgumentTypeError) else ValueError
+    return kind(f"{where}: {exc}")
+
+
 def _unit(unit: str) -> str:
     return f" (in {unit})" if unit else ""

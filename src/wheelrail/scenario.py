@@ -1,25 +1,60 @@
 """What one simulation runs: the track, the wheelsets on it, their loads and irregularities.
 
-A :class:`Scenario` is immutable and validated on construction, so a simulation never starts on
-input it cannot resolve.  Positions are in m along the track (0 above a sleeper); every wheelset
-moves at the same ``speed`` and wheelset ``k`` is at ``x = position_k + speed*t``.
+A :class:`Scenario` is immutable and valid by construction, so a simulation never starts on input
+it cannot resolve: a wrong type raises :class:`~wheelrail._validate.ArgumentTypeError` (a
+``TypeError``), a wrong value ``ValueError``, each naming the field.  Positions are in m along the
+track (0 above a sleeper); every wheelset moves at the same ``speed`` and wheelset ``k`` is at
+``x = position_k + speed*t``.
+
+:meth:`Scenario.from_dict` (and so :meth:`Scenario.from_toml` and
+:func:`wheelrail.load_scenario`) is the one reader of scenario data: it accepts what a scenario
+file holds, defaults and ``speed_kmh`` included (see :mod:`wheelrail.scenario_file`).
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable
-from dataclasses import dataclass
+import copy
+import difflib
+from collections.abc import Callable, Iterable, Mapping
+from dataclasses import dataclass, fields
 
 import numpy as np
 
-from ._toml import TomlForm
-from ._validate import finite, positive
-from .excitation import Excitation, excitation_from_dict
+from ._toml import TomlForm, table_fields
+from ._validate import (
+    ArgumentTypeError,
+    boolean,
+    choice,
+    finite,
+    instance,
+    number,
+    positive,
+    prefixed,
+)
+from .data_files import DataFolder
+from .excitation import (
+    EXCITATION_TYPES,
+    Excitation,
+    ProfileRoughness,
+    RandomRoughness,
+    excitation_from_dict,
+)
 from .track.moving import check_speed
 from .track.params import Track
+from .units import kmh_to_ms
 from .wheelset import Wheelset
 
-_CONTACTS = ("hertz", "linear")
+CONTACTS = ("hertz", "linear")
+#: The run's length when a scenario's data gives none: the paper's 150 sleeper bays.
+DEFAULT_BAYS = 150
+#: Wheelsets a scenario's data may name instead of listing their fields.
+NAMED_WHEELSETS: dict[str, Callable[[], Wheelset]] = {"paper": Wheelset.paper,
+                                                      "rigid": Wheelset.rigid}
+#: Random-roughness spectra a scenario's data may name (``spectrum = "iso3095"``).
+NAMED_SPECTRA: dict[str, Callable[..., RandomRoughness]] = {"iso3095": RandomRoughness.iso3095}
+# A wheelset table of these kinds starts from the named wheelset and overrides single keys.
+_DEFAULT_OF_KIND = {"flexible": "paper", "rigid": "rigid"}
+_AXLE_KEYS = ("wheelset", "position", "static_load", "roughness")
 
 
 @dataclass(frozen=True, eq=False)
@@ -34,7 +69,7 @@ class Axle:
         ``a_k``, its position along the track at ``t = 0``, m.
     static_load : float
         ``P_k0``, half the axle load (the force per wheel), N; the paper: 80 kN.
-    roughness : iterable of Excitation
+    roughness : list of Excitation
         Its irregularities (rail and wheel); they superpose. Empty: smooth.
     """
 
@@ -42,6 +77,15 @@ class Axle:
     position: float = 0.0
     static_load: float = 80e3
     roughness: tuple[Excitation, ...] = ()
+
+    def __post_init__(self):
+        """Check and normalise the fields; a bad one raises naming it."""
+        instance("Axle.wheelset", self.wheelset, Wheelset, "wr.Wheelset.paper()")
+        object.__setattr__(self, "position", finite("Axle.position", self.position, "m"))
+        object.__setattr__(
+            self, "static_load", positive("Axle.static_load", self.static_load, "N")
+        )
+        object.__setattr__(self, "roughness", _irregularity_list(self.roughness))
 
     def to_dict(self) -> dict:
         """Plain data (TOML-able) that :meth:`from_dict` turns back into this axle."""
@@ -53,41 +97,33 @@ class Axle:
         }
 
     @classmethod
-    def from_dict(cls, data: dict) -> Axle:
-        """Inverse of :meth:`to_dict`; bad values raise ``ValueError`` naming the field."""
-        data = dict(data)
-        unknown = set(data) - {"wheelset", "position", "static_load", "roughness"}
-        if unknown:
-            raise ValueError(f"Axle: unknown field(s) {sorted(unknown)}")
-        if "wheelset" not in data:
-            raise ValueError("Axle.wheelset is required (e.g. {kind = 'rigid', mass = 1105.2})")
-        return cls(
-            wheelset=Wheelset.from_dict(data["wheelset"]),
-            position=data.get("position", 0.0),
-            static_load=data.get("static_load", 80e3),
-            roughness=tuple(excitation_from_dict(r) for r in data.get("roughness", [])),
-        )
+    def from_dict(cls, data: Mapping, *, data_files: DataFolder | None = None,
+                  where: str = "Axle") -> Axle:
+        """Read an axle from plain data: :meth:`to_dict`'s keys, any of them left to defaults.
 
-    def __post_init__(self):
-        """Check and normalise the fields; a bad one raises ``ValueError`` naming it."""
-        if not isinstance(self.wheelset, Wheelset):
+        ``wheelset`` is a table with a ``kind`` key (a ``"flexible"`` or ``"rigid"`` one starts
+        from the paper's wheelset of that kind, so ``{kind = "rigid", mass = 1105.2}`` is
+        enough), or the name ``"paper"`` (the default) or ``"rigid"``; ``roughness`` a list of
+        irregularity tables (:func:`read_irregularity`).  ``data_files`` is where a measured
+        profile's ``file`` is read from; ``where`` names the table in messages.
+        """
+        table = table_fields(where, data, (), _AXLE_KEYS)
+        model = read_wheelset(f"{where}.wheelset", table.get("wheelset", "paper"))
+        roughness = table.get("roughness", [])
+        if not isinstance(roughness, list):
             raise ValueError(
-                f"Axle.wheelset must be a wheelrail.Wheelset, got {type(self.wheelset).__name__}"
+                f"{where}.roughness must be a list of irregularity tables, got {roughness!r}"
             )
-        object.__setattr__(self, "position", finite("Axle.position", self.position, "m"))
-        object.__setattr__(
-            self, "static_load", positive("Axle.static_load", self.static_load, "N")
-        )
-        items = tuple(self.roughness) if isinstance(self.roughness, Iterable) else None
-        if items is None or not all(isinstance(r, Excitation) for r in items):
-            raise ValueError(
-                "Axle.roughness must be a list of irregularities (wr.Smooth(), wr.Indentation(...),"
-                f" ...), got {self.roughness!r}"
-            )
-        object.__setattr__(self, "roughness", items)
+        items = tuple(read_irregularity(f"{where}.roughness[{i}]", item, data_files)
+                      for i, item in enumerate(roughness))
+        try:
+            return cls(wheelset=model, position=table.get("position", 0.0),
+                       static_load=table.get("static_load", 80e3), roughness=items)
+        except ValueError as exc:
+            raise prefixed(where, exc) from exc
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, init=False)
 class Scenario(TomlForm):
     """A simulation of one or more wheelsets rolling at constant speed over the track.
 
@@ -96,10 +132,11 @@ class Scenario(TomlForm):
     track : Track
         The periodic track.
     speed : float
-        Train speed ``c``, m/s (> 0, below the track's limit).
+        Train speed ``c``, m/s (> 0, below the track's limit).  Give it either as ``speed``
+        (m/s) or as ``speed_kmh`` (km/h), not both; it is stored as ``speed`` in m/s.
     distance : float
         Distance the wheelsets travel, m; the run lasts ``distance/speed``.
-    wheelsets : iterable of Axle
+    wheelsets : list of Axle
         The wheelsets, at distinct positions.
     dt : float
         Time step, s. The default, 3.125e-5 s, is half the paper's 6.25e-5 s: at the paper's
@@ -120,6 +157,8 @@ class Scenario(TomlForm):
         How long the rail remembers a force, s: the rail's Green's function is cut there with a
         short ``cos^2`` fade (over its last fifth).  ``None``: the longest the Green's function
         holds, ``1/(2*df_hz)``.  A run no longer than the memory is never cut.
+    speed_kmh : float, optional
+        The train speed in km/h, instead of ``speed``.
     """
 
     track: Track
@@ -134,57 +173,54 @@ class Scenario(TomlForm):
     harmonics: int = 15
     rail_memory: float | None = None
 
-    def __post_init__(self):
-        """Check and normalise the fields; a bad one raises ``ValueError`` naming it."""
-        if not isinstance(self.track, Track):
-            raise ValueError(f"Scenario.track must be a wheelrail.Track, got {self.track!r}")
-        speed = positive("Scenario.speed", self.speed, "m/s")
-        check_speed(self.track, speed)
-        object.__setattr__(self, "speed", speed)
-        object.__setattr__(self, "distance", positive("Scenario.distance", self.distance, "m"))
-        object.__setattr__(self, "dt", positive("Scenario.dt", self.dt, "s"))
-        object.__setattr__(self, "f_max_hz", positive("Scenario.f_max_hz", self.f_max_hz, "Hz"))
-        object.__setattr__(self, "df_hz", positive("Scenario.df_hz", self.df_hz, "Hz"))
-        if isinstance(self.harmonics, bool) or int(self.harmonics) != self.harmonics or (
-            self.harmonics < 0
-        ):
-            raise ValueError(f"Scenario.harmonics must be a whole number >= 0, got "
-                             f"{self.harmonics!r}")
-        object.__setattr__(self, "harmonics", int(self.harmonics))
-        if self.contact not in _CONTACTS:
-            raise ValueError(f"Scenario.contact must be 'hertz' or 'linear', got {self.contact!r}")
-        if not isinstance(self.rotating, bool):
-            raise ValueError(f"Scenario.rotating must be true or false, got {self.rotating!r}")
-        axles = tuple(self.wheelsets)
-        if not axles or not all(isinstance(a, Axle) for a in axles):
-            raise ValueError("Scenario.wheelsets must be a non-empty list of wr.Axle(...)")
-        positions = np.array([a.position for a in axles])
-        gaps = np.abs(positions[:, None] - positions[None, :]) + np.eye(len(axles))
-        if np.any(gaps < 1e-6):
-            raise ValueError(
-                f"Scenario.wheelsets: two wheelsets at the same position ({positions.tolist()} m);"
-                " give each its own position"
+    # The defaults below are the fields' above (read from the class body as it is built).
+    def __init__(self, track: Track, speed: float | None = None, distance: float | None = None,
+                 wheelsets: Iterable[Axle] | None = None, dt: float = dt,
+                 contact: str = contact, rotating: bool = rotating, f_max_hz: float = f_max_hz,
+                 df_hz: float = df_hz, harmonics: int = harmonics,
+                 rail_memory: float | None = rail_memory, *, speed_kmh: float | None = None):
+        set_ = object.__setattr__
+        set_(self, "track", instance("Scenario.track", track, Track, "wr.Track.paper()"))
+        set_(self, "speed", _speed(track, speed, speed_kmh))
+        if distance is None:
+            raise ArgumentTypeError("Scenario.distance is required (m)")
+        set_(self, "distance", positive("Scenario.distance", distance, "m"))
+        set_(self, "wheelsets", _axles(wheelsets))
+        set_(self, "dt", positive("Scenario.dt", dt, "s"))
+        set_(self, "f_max_hz", positive("Scenario.f_max_hz", f_max_hz, "Hz"))
+        set_(self, "df_hz", positive("Scenario.df_hz", df_hz, "Hz"))
+        whole = number("Scenario.harmonics", harmonics)
+        if not (whole.is_integer() and whole >= 0):
+            raise ValueError(f"Scenario.harmonics must be a whole number >= 0, got {harmonics!r}")
+        set_(self, "harmonics", int(whole))
+        if not isinstance(contact, str):
+            raise ArgumentTypeError(
+                f"Scenario.contact must be 'hertz' or 'linear', got {type(contact).__name__}"
             )
-        object.__setattr__(self, "wheelsets", axles)
-        if self.rail_memory is not None:
-            memory = positive("Scenario.rail_memory", self.rail_memory, "s")
-            if memory > 0.5 / self.df_hz * (1 + 1e-12):
-                raise ValueError(
-                    f"Scenario.rail_memory = {memory} s is longer than the {0.5 / self.df_hz:.4g} s"
-                    f" that df_hz = {self.df_hz} Hz resolves; use rail_memory <= "
-                    f"{0.5 / self.df_hz:.4g} s or df_hz <= {0.5 / memory:.4g} Hz"
-                )
-            if memory < 2.0 * self.dt:
-                raise ValueError(
-                    f"Scenario.rail_memory = {memory} s is shorter than two time steps; use"
-                    f" rail_memory >= {2.0 * self.dt:.4g} s"
-                )
-            object.__setattr__(self, "rail_memory", memory)
+        set_(self, "contact", choice("Scenario.contact", contact, CONTACTS))
+        set_(self, "rotating", boolean("Scenario.rotating", rotating))
+        set_(self, "rail_memory", None if rail_memory is None else self._memory(rail_memory))
         if self.dt * 2.0 * self.f_max_hz > 1.0 + 1e-12:
             raise ValueError(
                 f"Scenario.dt = {self.dt} s cannot resolve the Green's functions up to f_max_hz ="
                 f" {self.f_max_hz} Hz; use dt <= {0.5 / self.f_max_hz:.4g} s"
             )
+
+    def _memory(self, rail_memory) -> float:
+        memory = positive("Scenario.rail_memory", rail_memory, "s")
+        longest = 0.5 / self.df_hz
+        if memory > longest * (1 + 1e-12):
+            raise ValueError(
+                f"Scenario.rail_memory = {memory} s is longer than the {longest:.4g} s"
+                f" that df_hz = {self.df_hz} Hz resolves; use rail_memory <= "
+                f"{longest:.4g} s or df_hz <= {0.5 / memory:.4g} Hz"
+            )
+        if memory < 2.0 * self.dt:
+            raise ValueError(
+                f"Scenario.rail_memory = {memory} s is shorter than two time steps; use"
+                f" rail_memory >= {2.0 * self.dt:.4g} s"
+            )
+        return memory
 
     def to_dict(self) -> dict:
         """Plain data (TOML-able) that :meth:`from_dict` turns back into this scenario."""
@@ -205,21 +241,44 @@ class Scenario(TomlForm):
         return out
 
     @classmethod
-    def from_dict(cls, data: dict) -> Scenario:
-        """Inverse of :meth:`to_dict`; bad values raise ``ValueError`` naming the field."""
-        data = dict(data)
-        fields = set(cls.__dataclass_fields__)
-        unknown = set(data) - fields
+    def from_dict(cls, data: Mapping, *, data_files: DataFolder | None = None) -> Scenario:
+        """Read a scenario from plain data: the keys of :meth:`to_dict`, or a scenario file's.
+
+        Only ``wheelsets`` is required.  ``speed`` (m/s) or ``speed_kmh`` (km/h), exactly one;
+        ``track`` defaults to the paper's slab track and a partial table overrides single keys
+        of it (a measured pad table replaces the paper's pad whole); ``distance`` defaults to
+        150 sleeper bays; each wheelset table as in :meth:`Axle.from_dict`; the other keys
+        default as in :class:`Scenario`.  An unknown or misspelt key is an error naming it and
+        the known keys.  A measured profile's ``file`` is read through ``data_files`` (the
+        scenario file's folder; :func:`wheelrail.load_scenario` gives it), and is refused
+        without one.
+        """
+        optional = ("speed", "speed_kmh", "distance", "track") + tuple(
+            f.name for f in fields(cls) if f.name not in ("track", "speed", "distance",
+                                                             "wheelsets"))
+        known = ("wheelsets",) + optional
+        unknown = sorted(str(key) for key in data if key not in known) if isinstance(
+            data, Mapping) else []
         if unknown:
+            close = difflib.get_close_matches(unknown[0], known, n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
             raise ValueError(
-                f"Scenario: unknown field(s) {sorted(unknown)}; known: {sorted(fields)}"
+                f"scenario: unknown field(s) {unknown}: unknown key {unknown[0]!r}{hint}; the"
+                f" known keys are {', '.join(known)}"
             )
-        for name in ("track", "speed", "distance", "wheelsets"):
-            if name not in data:
-                raise ValueError(f"Scenario.{name} is required")
-        data["track"] = Track.from_dict(data["track"])
-        data["wheelsets"] = [Axle.from_dict(a) for a in data["wheelsets"]]
-        return cls(**data)
+        table = table_fields("scenario", data, ("wheelsets",), optional)
+        track = read_track(table.pop("track", {}))
+        if "distance" not in table:
+            table["distance"] = DEFAULT_BAYS * track.sleeper_spacing
+        wheelsets = table.pop("wheelsets")
+        if not isinstance(wheelsets, list) or not wheelsets:
+            raise ValueError(
+                "wheelsets must be one or more [[wheelsets]] tables, got"
+                f" {type(wheelsets).__name__} {wheelsets!r}"
+            )
+        axles = [Axle.from_dict(item, data_files=data_files, where=f"wheelsets[{i}]")
+                 for i, item in enumerate(wheelsets)]
+        return cls(track=track, wheelsets=axles, **table)
 
     @property
     def duration(self) -> float:
@@ -241,3 +300,166 @@ class Scenario(TomlForm):
         """Every distinct ``a_k - a_j`` (m): the offsets the rail Green's function needs."""
         a = self.positions
         return tuple(sorted({round(float(d), 9) for d in (a[:, None] - a[None, :]).ravel()}))
+
+
+def read_track(table) -> Track:
+    """Return the track a ``track`` table describes: the paper's, with its keys replaced."""
+    defaults = Track.paper().to_dict()
+    if isinstance(table, Mapping) and isinstance(table.get("pad"), Mapping) and (
+            "table" in table["pad"]):
+        # A measured pad replaces the paper's whole: its stiffness and damping are the table's.
+        del defaults["pad"]
+    return Track.from_dict(_merged(defaults, table, "track"))
+
+
+def read_wheelset(where: str, value) -> Wheelset:
+    """Return the wheelset a name (``"paper"``, ``"rigid"``) or a ``kind`` table describes."""
+    if isinstance(value, str):
+        if value not in NAMED_WHEELSETS:
+            raise ValueError(
+                f"{where} = {value!r}: use one of {', '.join(NAMED_WHEELSETS)} or a table with a"
+                " 'kind' key"
+            )
+        return NAMED_WHEELSETS[value]()
+    kind = value.get("kind") if isinstance(value, Mapping) else None
+    if kind in _DEFAULT_OF_KIND:
+        defaults = NAMED_WHEELSETS[_DEFAULT_OF_KIND[kind]]().to_dict()
+        value = _merged(defaults, value, where)
+    try:
+        return Wheelset.from_dict(value)
+    except ValueError as exc:
+        raise prefixed(where, exc) from exc
+
+
+def read_irregularity(where: str, item, data_files: DataFolder | None = None) -> Excitation:
+    """Return the irregularity a table with a ``type`` key describes (``where``: its name).
+
+    Besides the fields of its class, two shorthands: ``{type = "ProfileRoughness", file =
+    "x.csv"}`` reads a measured profile through ``data_files`` (refused without), and
+    ``{type = "RandomRoughness", spectrum = "iso3095"}`` names a spectrum.
+    """
+    if not isinstance(item, Mapping) or "type" not in item:
+        known = ", ".join(sorted(EXCITATION_TYPES))
+        raise ValueError(
+            f"{where} must be a table with a 'type' key (one of {known}), got {item!r}"
+        )
+    item = dict(item)
+    kind = EXCITATION_TYPES.get(item["type"])
+    if kind is ProfileRoughness and "file" in item:
+        options = table_fields(where, item, ("type", "file"), ("on", "contact_length"))
+        del options["type"]
+        name = options.pop("file")
+        if data_files is None:
+            raise ValueError(
+                f"{where}.file = {name!r}: a data file is read from beside its scenario file;"
+                " read the scenario with wr.load_scenario(path)"
+            )
+        path, text = data_files.read_text(f"{where}.file", name, "roughness profile")
+        return ProfileRoughness.from_csv_text(text, path, **options)
+    if kind is RandomRoughness and "spectrum" in item:
+        options = table_fields(where, item, ("type", "spectrum"),
+                               ("on", "seed", "period", "lines_per_band"))
+        del options["type"]
+        spectrum = options.pop("spectrum")
+        if spectrum not in NAMED_SPECTRA:
+            raise ValueError(
+                f"{where}.spectrum = {spectrum!r}: the known spectra are"
+                f" {', '.join(NAMED_SPECTRA)} (or give levels_db and wavelengths_m)"
+            )
+        try:
+            return NAMED_SPECTRA[spectrum](**options)
+        except ValueError as exc:
+            raise prefixed(where, exc) from exc
+    if kind is not None:
+        table_fields(where, item, ("type",), tuple(f.name for f in fields(kind)))  # type: ignore[arg-type]
+    try:
+        return excitation_from_dict(item)
+    except ValueError as exc:
+        raise prefixed(where, exc) from exc
+
+
+def _speed(track: Track, speed, speed_kmh) -> float:
+    """Return the train speed, m/s, from ``speed`` (m/s) or ``speed_kmh`` (km/h)."""
+    if (speed is None) == (speed_kmh is None):
+        raise ArgumentTypeError(
+            "give the train speed once: speed_kmh (km/h, e.g. speed_kmh = 400) or speed (m/s)"
+        )
+    if speed_kmh is None:
+        value = positive("Scenario.speed", speed, "m/s")
+        check_speed(track, value)
+        return value
+    if isinstance(speed_kmh, bool) or not isinstance(speed_kmh, int | float):
+        raise ArgumentTypeError(
+            f"speed_kmh = {speed_kmh!r}: the train speed must be a number > 0 km/h"
+        )
+    if not (np.isfinite(speed_kmh) and speed_kmh > 0):
+        raise ValueError(f"speed_kmh = {speed_kmh!r}: the train speed must be a number > 0 km/h")
+    value = kmh_to_ms(speed_kmh)
+    try:
+        check_speed(track, value)
+    except ValueError as exc:
+        raise ValueError(f"{exc} (from speed_kmh = {speed_kmh!r} km/h)") from exc
+    return value
+
+
+def _axles(wheelsets) -> tuple[Axle, ...]:
+    """Return the wheelsets as a tuple of :class:`Axle` at distinct positions, or raise."""
+    if wheelsets is None:
+        raise ArgumentTypeError("Scenario.wheelsets is required: a list of wr.Axle(...)")
+    if isinstance(wheelsets, Axle):
+        raise ArgumentTypeError(
+            "Scenario.wheelsets must be a list of wr.Axle(...), got one Axle: pass"
+            " wheelsets=[axle]"
+        )
+    if isinstance(wheelsets, str | Mapping) or not isinstance(wheelsets, Iterable):
+        raise ArgumentTypeError(
+            f"Scenario.wheelsets must be a list of wr.Axle(...), got {type(wheelsets).__name__}"
+        )
+    axles = tuple(wheelsets)
+    for i, axle in enumerate(axles):
+        instance(f"Scenario.wheelsets[{i}]", axle, Axle, "wr.Axle(wheelset=wr.Wheelset.paper())")
+    if not axles:
+        raise ValueError("Scenario.wheelsets must be a non-empty list of wr.Axle(...)")
+    positions = np.array([a.position for a in axles])
+    gaps = np.abs(positions[:, None] - positions[None, :]) + np.eye(len(axles))
+    if np.any(gaps < 1e-6):
+        raise ValueError(
+            f"Scenario.wheelsets: two wheelsets at the same position ({positions.tolist()} m);"
+            " give each its own position"
+        )
+    return axles
+
+
+def _irregularity_list(roughness) -> tuple[Excitation, ...]:
+    """``Axle.roughness`` as a tuple of irregularities, or an error saying to pass a list."""
+    example = "(wr.Smooth(), wr.Indentation(...), ...)"
+    if isinstance(roughness, Excitation):
+        raise ArgumentTypeError(
+            f"Axle.roughness must be a list of irregularities {example}, got one"
+            f" {type(roughness).__name__}: pass roughness=[item]"
+        )
+    if isinstance(roughness, str | Mapping) or not isinstance(roughness, Iterable):
+        raise ArgumentTypeError(
+            f"Axle.roughness must be a list of irregularities {example}, got {roughness!r}"
+        )
+    items = tuple(roughness)
+    for item in items:
+        if not isinstance(item, Excitation):
+            raise ArgumentTypeError(
+                f"Axle.roughness must be a list of irregularities {example}, got"
+                f" {type(item).__name__} {item!r} in it"
+            )
+    return items
+
+
+def _merged(defaults: dict, given, where: str) -> dict:
+    """``defaults`` with the keys of the table ``given`` replacing theirs, table by table."""
+    if not isinstance(given, Mapping):
+        raise ValueError(f"{where} must be a table of keys, got {type(given).__name__} {given!r}")
+    out = copy.deepcopy(defaults)
+    for key, value in given.items():
+        if isinstance(value, Mapping) and isinstance(out.get(key), dict):
+            out[key] = _merged(out[key], value, f"{where}.{key}")
+        else:
+            out[key] = value
+    return out

@@ -21,13 +21,21 @@ Kinds: :class:`Smooth`, :class:`Indentation` (Eq. 14), :class:`HarmonicRoughness
 :class:`RandomRoughness` (from a one-third-octave spectrum, e.g. the ISO 3095 limit).
 """
 
-from .base import Excitation, Indentation, Smooth, excitation_from_dict, irregularity
+from .base import (
+    EXCITATION_TYPES,
+    Excitation,
+    Indentation,
+    Smooth,
+    excitation_from_dict,
+    irregularity,
+)
 from .flat import WheelFlat
 from .harmonic import HarmonicRoughness, Polygonisation
 from .profile import ProfileRoughness
 from .random_profile import ISO3095_LEVELS_DB, ISO3095_WAVELENGTHS_M, RandomRoughness
 
 __all__ = [
+    "EXCITATION_TYPES",
     "Excitation",
     "HarmonicRoughness",
     "ISO3095_LEVELS_DB",

@@ -3,26 +3,29 @@
 from __future__ import annotations
 
 import abc
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import asdict, dataclass
+from types import MappingProxyType
 
 import numpy as np
 
 from .._validate import finite, finite_array, positive
 
 _SIDES = ("rail", "wheel")
+_REGISTRY: dict[str, type[Excitation]] = {}
+#: Every kind of irregularity by the ``type`` of its TOML table (its class name), read-only.
+EXCITATION_TYPES: Mapping[str, type[Excitation]] = MappingProxyType(_REGISTRY)
 
 
 class Excitation(abc.ABC):
     """An irregularity of the rail head or of the wheel tread (see the module docstring)."""
 
     on: str
-    _kinds: dict[str, type[Excitation]] = {}
 
     def __init_subclass__(cls, **kwargs):
         """Register the subclass under its class name, the ``type`` of its TOML table."""
         super().__init_subclass__(**kwargs)
-        Excitation._kinds[cls.__name__] = cls
+        _REGISTRY[cls.__name__] = cls
 
     @abc.abstractmethod
     def height(self, x, radius: float | None = None) -> np.ndarray:
@@ -37,10 +40,10 @@ def excitation_from_dict(data: dict) -> Excitation:
     """Inverse of :meth:`Excitation.to_dict`; an unknown type or field raises ``ValueError``."""
     data = dict(data)
     name = data.pop("type", None)
-    kind = Excitation._kinds.get(name)
+    kind = EXCITATION_TYPES.get(name)
     if kind is None:
         raise ValueError(
-            f"irregularity type must be one of {sorted(Excitation._kinds)}, got {name!r}"
+            f"irregularity type must be one of {sorted(EXCITATION_TYPES)}, got {name!r}"
         )
     try:
         return kind(**data)

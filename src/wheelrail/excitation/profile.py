@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from .._validate import finite_array, non_negative
+from ..data_files import read_text
 from .base import Excitation, check_side, wheel_radius
 
 _COLUMNS = ("position_m", "height_m")
@@ -84,19 +85,28 @@ class ProfileRoughness(Excitation):
         )
 
     @classmethod
-    def from_csv(cls, path, on: str = "rail", contact_length: float = 0.0) -> ProfileRoughness:
+    def from_csv(cls, path, on: str = "rail", contact_length: float = 0.0, *,
+                 max_bytes: int | None = None) -> ProfileRoughness:
         """Read a profile from a CSV file of two columns, ``position_m`` and ``height_m`` (m).
 
         A header row is optional; if present it must name exactly those two columns. Blank lines
-        and lines starting with ``#`` are skipped. A missing or unreadable file, a row that is
-        not two finite numbers, positions that are not strictly increasing, and fewer than two
-        rows each raise ``ValueError`` naming the file and the line.
+        and lines starting with ``#`` are skipped. A missing or unreadable file, one that is not
+        a regular file or is larger than ``max_bytes`` (default
+        :attr:`wheelrail.limits.Limits.data_file_bytes`, 64 MiB), a row that is not two finite
+        numbers, positions that are not strictly increasing, and fewer than two rows each raise
+        ``ValueError`` naming the file and the line (never quoting the file's text).
         """
         path = Path(path)
-        try:
-            text = path.read_text(encoding="utf-8-sig")
-        except (OSError, UnicodeDecodeError) as exc:
-            raise ValueError(f"roughness profile {path}: cannot read it ({exc})") from exc
+        text = read_text(path, "roughness profile", max_bytes)
+        return cls.from_csv_text(text, path, on=on, contact_length=contact_length)
+
+    @classmethod
+    def from_csv_text(cls, text: str, path, on: str = "rail",
+                      contact_length: float = 0.0) -> ProfileRoughness:
+        """Read a profile from the text of a CSV file (see :meth:`from_csv`).
+
+        ``path`` names the file in messages; nothing is read from it.
+        """
         positions: list[float] = []
         heights: list[float] = []
         lines: list[int] = []
@@ -108,7 +118,7 @@ class ProfileRoughness(Excitation):
                 if tuple(c.lower() for c in cells) != _COLUMNS:
                     raise ValueError(
                         f"roughness profile {path}, line {line}: the header must be"
-                        f" 'position_m,height_m', got {','.join(cells)!r}"
+                        f" 'position_m,height_m', got {len(cells)} other column name(s)"
                     )
                 continue
             x, z = _numbers(path, line, cells)
@@ -195,7 +205,7 @@ def _is_header(cells: list[str]) -> bool:
     return False
 
 
-def _numbers(path: Path, line: int, cells: list[str]) -> tuple[float, float]:
+def _numbers(path, line: int, cells: list[str]) -> tuple[float, float]:
     if len(cells) != 2:
         raise ValueError(
             f"roughness profile {path}, line {line}: expected 2 columns (position_m, height_m),"
@@ -203,11 +213,12 @@ def _numbers(path: Path, line: int, cells: list[str]) -> tuple[float, float]:
         )
     try:
         x, z = float(cells[0]), float(cells[1])
-    except ValueError as exc:
-        raise ValueError(f"roughness profile {path}, line {line}: not a number ({exc})") from exc
+    except ValueError:
+        raise ValueError(
+            f"roughness profile {path}, line {line}: not a number in position_m or height_m"
+        ) from None
     if not (math.isfinite(x) and math.isfinite(z)):
         raise ValueError(
-            f"roughness profile {path}, line {line}: position and height must be finite, got"
-            f" {cells[0]!r}, {cells[1]!r}"
+            f"roughness profile {path}, line {line}: position and height must be finite numbers"
         )
     return x, z
