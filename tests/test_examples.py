@@ -22,6 +22,10 @@ from wheelrail.cli import app
 
 EXAMPLES = sorted((Path(__file__).parents[1] / "examples").glob("*.toml"))
 COARSE = {"f_max_hz": 1000.0, "df_hz": 4.0, "harmonics": 5, "dt": 2.5e-4}
+# A corrugation passes at about 2.2 kHz: a coarse run must still resolve it (a scenario refuses a
+# harmonic irregularity above its f_max_hz, which would alias).
+RESOLVING = {"f_max_hz": 2500.0, "dt": 2e-4}
+RESOLVING_EXAMPLES = {"paper_corrugation_50_5mm", "paper_corrugation_51_6mm"}
 MAX_DISTANCE_M = 60.0
 
 
@@ -37,6 +41,8 @@ def test_there_is_an_example_of_every_paper_case_and_beyond():
 def test_example_runs_and_its_results_open_with_xarray(tmp_path, paper_wheelset, example):
     data = tomllib.loads(example.read_text())
     data.update(COARSE, distance=min(data["distance"], MAX_DISTANCE_M))
+    if example.stem in RESOLVING_EXAMPLES:
+        data.update(RESOLVING)
     for csv in example.parent.glob("*.csv"):
         shutil.copy(csv, tmp_path)
     scenario_file = tmp_path / example.name

@@ -56,8 +56,8 @@ def read_text(path, what: str, max_bytes: int | None = None, *,
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
     except OSError as exc:
         raise refused(f"cannot read it: {exc.strerror or exc}") from exc
-    with os.fdopen(fd, "rb") as stream:
-        info = os.fstat(stream.fileno())
+    try:
+        info = os.fstat(fd)
         if not stat.S_ISREG(info.st_mode):
             raise refused(f"not a regular file; a {what} must be one")
         if info.st_size > cap:
@@ -65,6 +65,10 @@ def read_text(path, what: str, max_bytes: int | None = None, *,
                 f"{info.st_size} bytes, more than the limit of {cap} bytes; raise max_file_bytes"
                 " (or wheelrail.limits data_file_bytes) if it is meant"
             )
+    except BaseException:
+        os.close(fd)
+        raise
+    with os.fdopen(fd, "rb") as stream:
         data = stream.read(cap + 1)
     if len(data) > cap:  # it grew while being read
         raise refused(f"more than the limit of {cap} bytes")

@@ -20,6 +20,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
+from . import limits
 from ._toml import TomlForm, table_fields
 from ._validate import (
     ArgumentTypeError,
@@ -35,6 +36,8 @@ from .data_files import DataFolder
 from .excitation import (
     EXCITATION_TYPES,
     Excitation,
+    HarmonicRoughness,
+    Polygonisation,
     ProfileRoughness,
     RandomRoughness,
     excitation_from_dict,
@@ -205,6 +208,74 @@ class Scenario(TomlForm):
                 f"Scenario.dt = {self.dt} s cannot resolve the Green's functions up to f_max_hz ="
                 f" {self.f_max_hz} Hz; use dt <= {0.5 / self.f_max_hz:.4g} s"
             )
+        self._check_work()
+        self._check_resolved()
+
+    def _check_work(self) -> None:
+        """Refuse a run that would need more work or memory than :mod:`wheelrail.limits` allow."""
+        bound = limits.current()
+        steps = self.duration / self.dt
+        if steps > bound.time_steps:
+            raise limits.exceeded(
+                "Scenario: the number of time steps, distance / (speed * dt)", steps,
+                "time_steps", f"shorten distance ({self.distance:g} m) or use a larger speed"
+                f" ({self.speed:g} m/s) or dt ({self.dt:g} s)")
+        n = len(self.wheelsets)
+        channels = n * n * (self.harmonics + 1)
+        if channels > bound.rail_channels:
+            raise limits.exceeded(
+                "Scenario: the rail channels, wheelsets**2 * (harmonics + 1)", channels,
+                "rail_channels", f"use fewer wheelsets ({n}) or harmonics ({self.harmonics})")
+        memory = 0.5 / self.df_hz if self.rail_memory is None else self.rail_memory
+        history = channels * min(steps, memory / self.dt)
+        if history > bound.rail_history:
+            raise limits.exceeded(
+                "Scenario: the rail's history, rail channels * min(steps, rail memory / dt)",
+                history, "rail_history", "use fewer wheelsets or harmonics, a shorter run or"
+                " rail_memory, or a larger dt")
+        table = len(self.offsets) * (2 * self.harmonics + 1) * self.f_max_hz / self.df_hz
+        if table > bound.rail_table_points:
+            raise limits.exceeded(
+                "Scenario: the rail table's points, wheelset offsets * (2 * harmonics + 1) *"
+                " f_max_hz / df_hz", table, "rail_table_points",
+                f"use fewer harmonics ({self.harmonics}), a lower f_max_hz ({self.f_max_hz:g} Hz),"
+                f" a larger df_hz ({self.df_hz:g} Hz) or fewer distinct wheelset spacings")
+        for k, axle in enumerate(self.wheelsets):
+            for i, item in enumerate(axle.roughness):
+                samples = item.tabulated_samples(axle.wheelset.radius)
+                if samples > bound.irregularity_samples:
+                    raise limits.exceeded(
+                        f"Scenario.wheelsets[{k}].roughness[{i}]: the samples"
+                        f" {type(item).__name__} tabulates", samples, "irregularity_samples",
+                        "see its parameters")
+
+    def _check_resolved(self) -> None:
+        """Refuse a single-wavelength irregularity whose passing frequency the run cannot resolve.
+
+        Its frequency ``speed / wavelength`` must lie within ``f_max_hz`` (the band of the rail's
+        Green's function, itself within the time step's Nyquist frequency ``1/(2 dt)``): above
+        it the rail's response is missing and the sampled irregularity aliases to a lower line.
+        """
+        nyquist = 0.5 / self.dt
+        for k, axle in enumerate(self.wheelsets):
+            for i, item in enumerate(axle.roughness):
+                if isinstance(item, HarmonicRoughness):
+                    wavelength = item.wavelength
+                elif isinstance(item, Polygonisation):
+                    wavelength = item.wavelength(axle.wheelset.radius)
+                else:
+                    continue
+                freq = self.speed / wavelength
+                if freq > self.f_max_hz:
+                    raise ValueError(
+                        f"Scenario.wheelsets[{k}].roughness[{i}]: the {type(item).__name__} of"
+                        f" wavelength {wavelength:.4g} m passes at {freq:.4g} Hz at"
+                        f" {self.speed:.4g} m/s, above what this run resolves: f_max_hz ="
+                        f" {self.f_max_hz:g} Hz (time step's Nyquist frequency 1/(2 dt) ="
+                        f" {nyquist:.4g} Hz); use f_max_hz >= {freq:.4g} Hz with dt <="
+                        f" {0.5 / freq:.3g} s, or a wavelength of at least"
+                        f" {self.speed / self.f_max_hz:.4g} m"
+                    )
 
     def _memory(self, rail_memory) -> float:
         memory = positive("Scenario.rail_memory", rail_memory, "s")
@@ -420,6 +491,9 @@ def _axles(wheelsets) -> tuple[Axle, ...]:
         instance(f"Scenario.wheelsets[{i}]", axle, Axle, "wr.Axle(wheelset=wr.Wheelset.paper())")
     if not axles:
         raise ValueError("Scenario.wheelsets must be a non-empty list of wr.Axle(...)")
+    if len(axles) > limits.current().wheelsets:
+        raise limits.exceeded("Scenario: the number of wheelsets", len(axles), "wheelsets",
+                              "model fewer wheelsets")
     positions = np.array([a.position for a in axles])
     gaps = np.abs(positions[:, None] - positions[None, :]) + np.eye(len(axles))
     if np.any(gaps < 1e-6):

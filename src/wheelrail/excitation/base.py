@@ -31,6 +31,14 @@ class Excitation(abc.ABC):
     def height(self, x, radius: float | None = None) -> np.ndarray:
         """Return the irregularity ``z`` (m) at ``x`` (m), same shape as ``x``."""
 
+    def tabulated_samples(self, radius: float | None = None) -> float:
+        """Return how many samples evaluating it tabulates on a wheel of ``radius`` (m).
+
+        0 for a closed form; a bound on the work and memory it takes (see
+        :mod:`wheelrail.limits`), computed without tabulating.
+        """
+        return 0.0
+
     def to_dict(self) -> dict:
         """Plain data (TOML-able): the class name under ``"type"`` and every field."""
         return {"type": type(self).__name__, **asdict(self)}  # type: ignore[call-overload]  # every kind is a dataclass

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import limits
 from .._validate import finite_array, non_negative
 from ..data_files import read_text
 from .base import Excitation, check_side, wheel_radius
@@ -83,6 +84,29 @@ class ProfileRoughness(Excitation):
             "contact_length",
             non_negative("ProfileRoughness.contact_length", self.contact_length, "m"),
         )
+        samples = self.tabulated_samples()
+        if samples > limits.current().irregularity_samples:
+            raise limits.exceeded(
+                "ProfileRoughness: the samples of its contact filter's grid (its span over"
+                f" contact_length / {2 * _FILTER_POINTS_PER_HALF_LENGTH} or the sample spacing)",
+                samples, "irregularity_samples", f"check contact_length ({self.contact_length:g} m;"
+                " about 0.012 m for 80 kN on a 0.43 m wheel)")
+
+    def tabulated_samples(self, radius: float | None = None) -> float:
+        """Return the samples its evaluation tabulates: the filter grid's (a wheel of ``radius``).
+
+        Without the contact filter: its own samples.  ``radius`` None: a wheel profile's grid
+        is counted over the span of its samples (one revolution is longer).
+        """
+        if self.contact_length == 0.0:
+            return float(len(self.position_m))
+        spacing = self._filter_spacing()
+        span = self.position_m[-1] - self.position_m[0]
+        if self.on == "wheel":
+            length = span if radius is None else 2.0 * math.pi * radius
+        else:
+            length = span + 2.0 * self.contact_length
+        return length / spacing + 1.0
 
     @classmethod
     def from_csv(cls, path, on: str = "rail", contact_length: float = 0.0, *,
@@ -180,9 +204,12 @@ class ProfileRoughness(Excitation):
         wrapped = np.concatenate([sampled[-half:], sampled, sampled[:half]])
         return grid, np.convolve(wrapped, weights, mode="valid")
 
-    def _filter_grid(self, begin: float, end: float, periodic: bool = False):
+    def _filter_spacing(self) -> float:
         finest = float(np.min(np.diff(self.position_m)))
-        spacing = min(finest, 0.5 * self.contact_length / _FILTER_POINTS_PER_HALF_LENGTH)
+        return min(finest, 0.5 * self.contact_length / _FILTER_POINTS_PER_HALF_LENGTH)
+
+    def _filter_grid(self, begin: float, end: float, periodic: bool = False):
+        spacing = self._filter_spacing()
         count = math.ceil((end - begin) / spacing)
         if periodic:
             spacing = (end - begin) / count

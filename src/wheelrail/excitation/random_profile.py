@@ -8,6 +8,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from .. import limits
 from .._validate import finite_array, positive
 from .base import Excitation, check_side, wheel_radius
 
@@ -96,6 +97,13 @@ class RandomRoughness(Excitation):
         if self.lines_per_band == 0:
             raise ValueError("RandomRoughness.lines_per_band must be at least 1")
         object.__setattr__(self, "period", positive("RandomRoughness.period", self.period, "m"))
+        samples = self.tabulated_samples()
+        if samples > limits.current().irregularity_samples:
+            raise limits.exceeded(
+                "RandomRoughness: the samples of one period, about"
+                f" {_POINTS_PER_WAVELENGTH} * period / shortest wavelength", samples,
+                "irregularity_samples", f"use a shorter period ({self.period:g} m; 100 m holds"
+                " 58 harmonics in the 0.4 m band) or drop the shortest bands")
         if self.on == "rail":
             _lines(self.levels_db, self.wavelengths_m, self.seed, self.period, self.lines_per_band)
 
@@ -134,6 +142,17 @@ class RandomRoughness(Excitation):
         EN 15610:2009, Annex B). ``options`` as in :meth:`from_spectrum`.
         """
         return cls(ISO3095_LEVELS_DB, ISO3095_WAVELENGTHS_M, on=on, seed=seed, **options)
+
+    def tabulated_samples(self, radius: float | None = None) -> float:
+        """Return about how many samples tabulate one period (on a wheel of ``radius``, m).
+
+        ``radius`` None: a wheel profile is not counted (its period is the circumference).
+        """
+        if self.on == "wheel" and radius is None:
+            return 0.0
+        period = self.period if self.on == "rail" else 2.0 * math.pi * radius  # type: ignore[operator]
+        shortest = min(self.wavelengths_m) * 10.0**-0.05  # the shortest band's short edge
+        return _POINTS_PER_WAVELENGTH * period / shortest
 
     def height(self, x, radius: float | None = None) -> np.ndarray:
         """Return the profile at ``x`` (m), m (rolled distance on a wheel of ``radius``, m)."""
