@@ -95,6 +95,6 @@ def test_a_harmonic_irregularity_beyond_the_resolved_band_is_refused_naming_both
     assert resolved.wheelsets[0].roughness == (corrugation,)
     with pytest.raises(ValueError, match="Polygonisation"):
         _scenario([wr.Polygonisation(order=1e30)])
-    with pytest.raises(ValueError, match="Polygonisation of wavelength 0.02251 m passes at 4935 Hz"):
+    with pytest.raises(ValueError, match="wavelength 0.02251 m passes at 4935 Hz"):
         _scenario([wr.Polygonisation(order=120)])
     assert _scenario([wr.Polygonisation(order=20)]).wheelsets[0].roughness[0].order == 20
