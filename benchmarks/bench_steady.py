@@ -17,7 +17,7 @@ import tempfile
 from _timing import clock
 
 import wheelrail as wr
-from wheelrail.steady import solve_harmonics
+from wheelrail.interaction.steady import solve_harmonics
 
 
 def main(fe: bool) -> None:

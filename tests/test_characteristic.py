@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import wheelrail as wr
-from wheelrail.contact import hertz_stiffness
+from wheelrail.interaction.contact import hertz_stiffness
 
 TRACK = wr.Track.paper()
 L = TRACK.sleeper_spacing

@@ -19,7 +19,7 @@ def no_heavy_work(monkeypatch):
         raise AssertionError("heavy work started before the options were checked")
 
     monkeypatch.setattr(cache, "cached_arrays", refuse)
-    monkeypatch.setattr(wheelrail, "simulate", refuse)
+    monkeypatch.setattr(wheelrail.interaction, "simulate", refuse)
 
 
 def _fails_with_one_line(args, *expected):

@@ -11,9 +11,9 @@ from scipy.io import loadmat
 from typer.testing import CliRunner
 
 import wheelrail as wr
-from wheelrail import cache, results
+from wheelrail import cache
 from wheelrail.cli import app
-from wheelrail.post import plots
+from wheelrail.post import plots, summary
 
 L = 0.65
 # A short, cheap run: rigid wheelset, coarse rail table, an indentation in bay 4 (contact is lost).
@@ -131,7 +131,7 @@ def test_bad_scenario_files_fail_with_one_line(tmp_path, monkeypatch, text, expe
     def refuse(*args, **kwargs):
         raise AssertionError("simulated a scenario that cannot work")
 
-    monkeypatch.setattr(wr, "simulate", refuse)
+    monkeypatch.setattr(wr.interaction, "simulate", refuse)
     (tmp_path / "bad.csv").write_text("position_m,height_m\n0.0,1e-6\n0.1,2e-6,3\n")
     path = tmp_path / "user.toml"
     path.write_text(text)
@@ -162,7 +162,7 @@ def test_ctrl_c_leaves_no_results_that_look_complete(small, tmp_path, monkeypatc
         raise KeyboardInterrupt
 
     if where == "simulating":
-        monkeypatch.setattr(wr, "simulate", interrupt)
+        monkeypatch.setattr(wr.interaction, "simulate", interrupt)
     else:  # results.nc is written by then, under its temporary name
         monkeypatch.setattr(plots, "plot_spectrum", interrupt)
     result = _run(small, "--out", out)
@@ -202,7 +202,7 @@ def test_dominant_lines_are_the_strongest_separate_peaks():
                  + 1000.0 * np.exp(-0.5 * (freq / 1.0) ** 2))  # the mean: below 5 Hz, no line
     spectrum = xr.DataArray(amplitude, dims="freq_hz", coords={"freq_hz": freq},
                             attrs={"units": "N"})
-    lines = results.dominant_lines(spectrum)
+    lines = summary.dominant_lines(spectrum)
     assert [line["freq_hz"] for line in lines] == [171.0, 823.0]
     assert lines[0]["amplitude_n"] == pytest.approx(101.0)
     assert lines[0]["level_db"] == pytest.approx(20 * np.log10(101.0), abs=0.01)
@@ -217,17 +217,17 @@ def test_spectrum_follows_the_papers_choice_of_window_and_span():
                                               roughness=list(roughness))])
 
     dent = scenario(wr.Indentation(depth=0.35e-3, length=0.06, start=75.5 * L - 0.03))
-    assert results.spectrum_settings(dent) == {"window": "exponential", "resolution_hz": 2.0}
-    assert results.spectrum_span(dent, 0, 2.0) == (74, 150)  # 76 bays = 0.44 s < 1/(2 Hz)
+    assert summary.spectrum_settings(dent) == {"window": "exponential", "resolution_hz": 2.0}
+    assert summary.spectrum_span(dent, 0, 2.0) == (74, 150)  # 76 bays = 0.44 s < 1/(2 Hz)
     corrugation = scenario(wr.HarmonicRoughness(amplitude=1e-5, wavelength=0.0505, start=45.5))
-    assert results.spectrum_settings(corrugation)["window"] == "hann"
-    assert results.spectrum_span(corrugation, 0, 1.0) == (120, 150)  # paper Figs. 14, 15
+    assert summary.spectrum_settings(corrugation)["window"] == "hann"
+    assert summary.spectrum_span(corrugation, 0, 1.0) == (120, 150)  # paper Figs. 14, 15
     smooth = scenario(wr.Smooth())
-    assert results.spectrum_settings(smooth) == {"window": "none", "resolution_hz": 1.0}
+    assert summary.spectrum_settings(smooth) == {"window": "none", "resolution_hz": 1.0}
     flat = scenario(wr.WheelFlat(length=0.05, shape="rounded"))
-    assert results.spectrum_settings(flat)["window"] == "exponential"
+    assert summary.spectrum_settings(flat)["window"] == "exponential"
     # a span may not outlast 1/resolution: 600 bays at 2 Hz keep the last 85 (0.497 s)
     long_run = dataclasses.replace(smooth, distance=600 * L)
-    assert results.spectrum_span(long_run, 0, 2.0) == (515, 600)
+    assert summary.spectrum_span(long_run, 0, 2.0) == (515, 600)
     with pytest.raises(ValueError, match="at least 2"):
-        results.spectrum_span(scenario(distance=1.5 * L), 0, 1.0)
+        summary.spectrum_span(scenario(distance=1.5 * L), 0, 1.0)

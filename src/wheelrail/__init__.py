@@ -10,7 +10,6 @@ Green's functions of Eqs. 4 and 6).  The paper's parameters and constants are in
 
 from . import paper
 from ._version import __version__
-from .contact import hertz_compression, hertz_constant, hertz_stiffness
 from .excitation import (
     Excitation,
     HarmonicRoughness,
@@ -21,12 +20,11 @@ from .excitation import (
     Smooth,
     WheelFlat,
 )
-from .interaction import simulate
+from .interaction import hertz_compression, hertz_constant, hertz_stiffness, simulate, steady_state
 from .post.characteristic import characteristic_frequencies
 from .post.spectrum import force_spectrum, spectrum_db
 from .scenario import Axle, Scenario
 from .scenario_file import load_scenario
-from .steady import steady_state
 from .track import RailGreensFunction, rail_greens_function, track_receptance
 from .track.params import Ballast, Pad, PadTable, Rail, Sleeper, Track
 from .wheelset import Wheelset, wheelset_greens_functions, wheelset_receptance

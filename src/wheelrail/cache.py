@@ -16,6 +16,9 @@ folder (on Linux ``$XDG_CACHE_HOME/wheelrail``, by default ``~/.cache/wheelrail`
 file, ``/dev/null``, a full disk) never costs a result either: the table is computed and returned,
 and one warning per folder says that the cache is unusable.
 
+:func:`recording` tells which tables a block of work loaded from the cache and which it
+computed, so that a progress display can say so without guessing.
+
 Writes go to a temporary file that is renamed into place, so concurrent processes never read a
 half-written entry and two processes building the same entry both succeed.  Files are created
 with the permissions the umask allows (a cache shared by a group works), and temporary files left
@@ -33,10 +36,11 @@ import re
 import secrets
 import time
 import warnings
-from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from collections.abc import Callable, Iterator, Mapping
+from contextvars import ContextVar
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 import platformdirs
@@ -98,6 +102,59 @@ class CacheInfo:
         return sum(usage.size_bytes for usage in self.kinds.values())
 
 
+@dataclass
+class CacheUse:
+    """The tables a block of work took from the cache and those it computed (kinds, in order).
+
+    Filled by :func:`cached_arrays` while the :func:`recording` block that made it is open.
+    """
+
+    loaded: list[str] = field(default_factory=list)
+    computed: list[str] = field(default_factory=list)
+
+    @property
+    def source(self) -> Literal["computed", "cache", ""]:
+        """Say where the tables came from: ``"computed"``, ``"cache"`` or ``""``.
+
+        ``"computed"`` if any table was computed, ``"cache"`` if every one was loaded, ``""``
+        if the work needed no cached table (or had its tables in memory already).  A table
+        computed with caching switched off counts as computed.
+        """
+        if self.computed:
+            return "computed"
+        return "cache" if self.loaded else ""
+
+
+#: The open recordings (innermost last); each sees every table used while it is open.
+_recordings: ContextVar[tuple[CacheUse, ...]] = ContextVar("wheelrail_cache_recordings",
+                                                           default=())
+
+
+@contextlib.contextmanager
+def recording() -> Iterator[CacheUse]:
+    """Record which tables :func:`cached_arrays` loads or computes inside the block.
+
+    Recordings nest (an outer one sees the tables of the inner ones) and are per thread and
+    per task (a context variable).
+
+    Yields
+    ------
+    CacheUse
+        Filled as the block runs.
+    """
+    use = CacheUse()
+    token = _recordings.set(_recordings.get() + (use,))
+    try:
+        yield use
+    finally:
+        _recordings.reset(token)
+
+
+def _record(kind: str, computed: bool) -> None:
+    for use in _recordings.get():
+        (use.computed if computed else use.loaded).append(kind)
+
+
 def cache_dir() -> Path | None:
     """Return the cache folder, or ``None`` when caching is switched off.
 
@@ -143,13 +200,17 @@ def cached_arrays(
     """
     folder = cache_dir()
     if folder is None:
-        return {k: np.asarray(v) for k, v in compute().items()}
+        arrays = {k: np.asarray(v) for k, v in compute().items()}
+        _record(kind, computed=True)
+        return arrays
     text = key_text(kind, inputs)
     path = folder / f"{kind}-{hashlib.sha256(text.encode()).hexdigest()[:32]}.npz"
     stored = _load_verified(path, text)
     if stored is not None:
+        _record(kind, computed=False)
         return stored
     arrays = {k: np.asarray(v) for k, v in compute().items()}
+    _record(kind, computed=True)
     try:
         _store(path, text, arrays)
     except OSError as err:

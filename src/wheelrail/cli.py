@@ -1,9 +1,11 @@
 """Command line (Typer + Rich): ``wheelrail run``, ``paper``, ``sweep`` and ``cache info|clear``.
 
 ``run`` simulates a scenario file (or, without one, the paper's rail indentation at 400 km/h
-with the rotating flexible wheelset) and writes ``results.nc``, ``force.png``, ``spectrum.png``
-and ``summary.json`` into ``--out``, then prints the summary as a table.  Every stage that can
-take a while shows a spinner saying what it does, and says when a cached table was reused.
+with the rotating flexible wheelset: :func:`wheelrail.report.cases.indentation`) and writes
+``results.nc``, ``force.png``, ``spectrum.png`` and ``summary.json`` into ``--out``, then prints
+the summary as a table.  Each stage of building the system and of the time stepping shows a
+spinner saying what it does, then a line saying how long it took and whether its table was
+computed (and cached) or reused from the cache.
 Anything that cannot work ends the command with one line on standard error, in the units it was
 typed in, and exit status 2 (Ctrl-C: status 130); results files are written under temporary
 names and renamed into place together at the end, so an interrupted run leaves no file that
@@ -20,13 +22,19 @@ import time
 import warnings
 from collections.abc import Iterator
 from pathlib import Path
-from typing import Annotated, NoReturn
+from typing import TYPE_CHECKING, Annotated, NoReturn
 
 import typer
 from rich.console import Console
+from rich.status import Status
 from rich.table import Table
 
-from . import __version__, cache
+from . import cache
+from ._version import __version__
+from .units import kmh_to_ms
+
+if TYPE_CHECKING:
+    from .interaction import Stage
 
 app = typer.Typer(add_completion=False, no_args_is_help=False,
                   help="Wheel-rail forces at high speed with moving Green's functions.")
@@ -65,8 +73,13 @@ def run(
     ] = "nc",
     speed_kmh: Annotated[
         float | None,
-        typer.Option("--speed", help="train speed, km/h (replaces the scenario's)",
+        typer.Option("--speed-kmh", help="train speed, km/h (replaces the scenario's)",
                      show_default=False),
+    ] = None,
+    speed_deprecated: Annotated[
+        float | None,
+        typer.Option("--speed", hidden=True, show_default=False,
+                     help="deprecated spelling of --speed-kmh (km/h)"),
     ] = None,
     quiet: Annotated[
         bool, typer.Option("--quiet", help="no progress and no summary table (errors only)")
@@ -74,23 +87,44 @@ def run(
 ) -> None:
     """Simulate a scenario; write results.nc, force.png, spectrum.png and summary.json."""
     try:
-        _run(scenario_file, out, fmt, speed_kmh, quiet)
+        _run(scenario_file, out, fmt, _speed_option(speed_kmh, speed_deprecated), quiet)
     except KeyboardInterrupt:
         typer.echo(f"error: interrupted; nothing was written to {out} (the cache is intact)",
                    err=True)
         raise typer.Exit(code=130) from None
 
 
-def _run(scenario_file: Path | None, out: Path, fmt: str, speed_kmh: float | None,
+@dataclasses.dataclass(frozen=True)
+class _Speed:
+    """A speed typed on the command line: km/h, and the option it was typed with."""
+
+    kmh: float
+    option: str
+
+    @property
+    def deprecated(self) -> bool:
+        return self.option == "--speed"
+
+
+def _speed_option(speed_kmh: float | None, speed_deprecated: float | None) -> _Speed | None:
+    if speed_kmh is not None and speed_deprecated is not None:
+        _fail("give the train speed once, as --speed-kmh (--speed is its deprecated spelling)")
+    if speed_kmh is not None:
+        return _Speed(speed_kmh, "--speed-kmh")
+    return None if speed_deprecated is None else _Speed(speed_deprecated, "--speed")
+
+
+def _run(scenario_file: Path | None, out: Path, fmt: str, speed: _Speed | None,
          quiet: bool) -> None:
     from . import results
-    from .post import figures, plots
+    from .post import figures, plots, summary
 
     if fmt not in results.FORMATS:
         _fail(f"--format {fmt}: unknown format; use one of {', '.join(results.FORMATS)}")
-    if speed_kmh is not None and not (math.isfinite(speed_kmh) and speed_kmh > 0.0):
-        _fail(f"--speed {speed_kmh:g} km/h: the train speed must be a finite number > 0 km/h")
-    sc = _scenario(scenario_file, speed_kmh)
+    if speed is not None and not (math.isfinite(speed.kmh) and speed.kmh > 0.0):
+        _fail(f"{speed.option} {speed.kmh:g} km/h: the train speed must be a finite number"
+              " > 0 km/h")
+    sc = _scenario(scenario_file, speed)
     _check_writable(out)
     try:
         plt = figures.pyplot()
@@ -101,15 +135,18 @@ def _run(scenario_file: Path | None, out: Path, fmt: str, speed_kmh: float | Non
     names = results.result_files(fmt) + ["force.png", "spectrum.png", "summary.json"]
     try:
         with _one_line_warnings():
+            if speed is not None and speed.deprecated:
+                typer.echo("warning: --speed is deprecated (it means km/h); use --speed-kmh",
+                           err=True)
             res = _simulate(sc, progress)
             with progress.status("force spectra, summary and figures"), \
                     results.staged([out / name for name in names]) as temporaries:
                 staged = dict(zip(names, temporaries, strict=True))
-                spectra = results.spectra(sc, res)
-                numbers = results.summary(res, spectra)
+                spectra = summary.spectra(sc, res)
+                numbers = summary.summary(res, spectra)
                 for name in results.result_files(fmt):
                     results.WRITERS[name](res, staged[name])
-                impact = results.spectrum_settings(sc)["window"] == "exponential"
+                impact = summary.spectrum_settings(sc)["window"] == "exponential"
                 plots.plot_force(res, staged["force.png"], impact=impact)
                 plots.plot_spectrum(spectra, res, staged["spectrum.png"],
                                     f_max_hz=min(2500.0, sc.f_max_hz))
@@ -122,80 +159,61 @@ def _run(scenario_file: Path | None, out: Path, fmt: str, speed_kmh: float | Non
         _print_summary(numbers, out, names)
 
 
-def _scenario(scenario_file: Path | None, speed_kmh: float | None):
-    """Build the scenario to run (the file's, or the paper's indentation case) at ``--speed``."""
+def _scenario(scenario_file: Path | None, speed: _Speed | None):
+    """Build the scenario to run (the file's, or the paper's indentation case) at ``speed``."""
+    from .report.cases import indentation
     from .scenario_file import load_scenario
 
     try:
-        sc = _paper_indentation() if scenario_file is None else load_scenario(scenario_file)
+        sc = indentation() if scenario_file is None else load_scenario(scenario_file)
     except ValueError as err:
         _fail(str(err))
-    if speed_kmh is None:
+    if speed is None:
         return sc
     try:
-        return dataclasses.replace(sc, speed=speed_kmh / 3.6)
+        return dataclasses.replace(sc, speed=kmh_to_ms(speed.kmh))
     except ValueError as err:
-        _fail(f"{err} (from --speed {speed_kmh:g} km/h = {speed_kmh / 3.6:.6g} m/s)")
+        _fail(f"{err} (from {speed.option} {speed.kmh:g} km/h = {kmh_to_ms(speed.kmh):.6g} m/s)")
 
 
-def _paper_indentation():
-    """Return the paper's Section 4.3 case: a 0.35 mm x 60 mm indentation mid-span in bay 75."""
-    import wheelrail as wr
+def _simulate(sc, console: Console):
+    """Build the scenario's system and step through time, each stage under its own spinner."""
+    from . import interaction
 
-    track = wr.Track.paper()
-    spacing = track.sleeper_spacing
-    dent = wr.Indentation(depth=0.35e-3, length=0.06, start=75.5 * spacing - 0.03)
-    return wr.Scenario(track=track, speed=400 / 3.6, distance=150 * spacing,
-                       wheelsets=[wr.Axle(wheelset=wr.Wheelset.paper(), roughness=[dent])])
+    show = _StageDisplay(console)
+    system = interaction.System.build(sc, progress=show)
+    return interaction.simulate(system, progress=show)
 
 
-def _simulate(sc, progress: Console):
-    """Build the tables a run needs, each under its own spinner, then step through time."""
-    import wheelrail as wr
+class _StageDisplay:
+    """Shows each :class:`~wheelrail.interaction.Stage`: a spinner while it runs, then one line.
 
-    caching = cache.cache_dir() is not None
-    if caching:
-        # Built here under their own spinners and stored in the cache, from which the solver
-        # loads them again; with caching off the solver builds them itself, once.
-        n_freq = round(sc.f_max_hz / sc.df_hz)
-        _stage(progress, "rail-greens",
-               f"rail Green's function: {n_freq} frequency steps of {sc.df_hz:g} Hz up to"
-               f" {sc.f_max_hz:g} Hz, {2 * sc.harmonics + 1} harmonics, {len(sc.offsets)}"
-               " offset(s)",
-               lambda: wr.rail_greens_function(sc.track, speed=sc.speed, offsets=sc.offsets,
-                                               f_max_hz=sc.f_max_hz, df_hz=sc.df_hz,
-                                               harmonics=sc.harmonics))
-        models = {axle.wheelset.to_toml(): axle.wheelset for axle in sc.wheelsets
-                  if axle.wheelset.kind == "flexible"}
-        for number, model in enumerate(models.values(), start=1):
-            _stage(progress, "wheelset-fe",
-                   f"flexible wheelset model {number} of {len(models)}: finite elements and"
-                   f" modes up to {sc.f_max_hz:g} Hz",
-                   lambda model=model: model.natural_frequencies(0.0, f_max_hz=sc.f_max_hz))
-    what = (f"time stepping: {sc.n_steps} steps of {sc.dt * 1e6:g} us, {len(sc.wheelsets)}"
-            f" wheelset(s) over {sc.distance:g} m")
-    if not caching:
-        what += " (caching is off: the Green's functions are built first)"
-    started = time.perf_counter()
-    with progress.status(what):
-        res = wr.simulate(sc)
-    progress.print(f"[green]done[/green] {what} in {time.perf_counter() - started:.1f} s",
-                   soft_wrap=True)
-    return res
+    The line says how long the stage took and, for a stage that needed a stored table, whether
+    it computed it (and cached it) or reused it from the cache.
+    """
 
+    def __init__(self, console: Console):
+        self.console = console
+        self.status: Status | None = None
 
-def _stage(progress: Console, kind: str, what: str, work) -> None:
-    """Run ``work`` under a spinner and say whether it computed the ``kind`` table or reused it."""
-    before = cache.cache_info().kinds.get(kind)
-    started = time.perf_counter()
-    with progress.status(what):
-        work()
-    elapsed = time.perf_counter() - started
-    after = cache.cache_info().kinds.get(kind)
-    built = (after.entries if after else 0) > (before.entries if before else 0)
-    how = f"computed in {elapsed:.1f} s and cached" if built else (
-        f"reused from the cache ({elapsed:.1f} s)")
-    progress.print(f"[green]done[/green] {what}: {how}", soft_wrap=True)
+    def __call__(self, stage: Stage) -> None:
+        text = f"{stage.what}: {stage.detail}" if stage.detail else stage.what
+        if stage.state == "start":
+            self.status = self.console.status(text)
+            self.status.start()
+            return
+        if self.status is not None:
+            self.status.stop()
+            self.status = None
+        if stage.source == "cache":
+            how = f": reused from the cache ({stage.seconds:.1f} s)"
+        elif stage.source == "computed" and cache.cache_dir() is None:
+            how = f": computed in {stage.seconds:.1f} s (caching is off)"
+        elif stage.source == "computed":
+            how = f": computed in {stage.seconds:.1f} s and cached"
+        else:
+            how = f" in {stage.seconds:.1f} s"
+        self.console.print(f"[green]done[/green] {text}{how}", soft_wrap=True)
 
 
 @app.command()

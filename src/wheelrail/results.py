@@ -1,37 +1,150 @@
-"""Results files of a run: netCDF, MATLAB and CSV exports, the spectrum choice, and the summary.
+"""Results of a run: the table of result variables, the one dataset builder, and the writers.
 
-Every file is written under a temporary name in the target folder and renamed into place once it
-is complete, so an interrupted run never leaves a truncated file under a final name.
+:data:`VARIABLES` and :data:`COORDINATES` list every quantity of a results dataset (name,
+dimensions, units, long name and, where one exists, the CF ``standard_name``);
+:func:`results_dataset` builds the dataset of either solver from them, so that the time stepping
+and the steady state give the same variables, coordinates and attributes.  The writers export a
+dataset to netCDF, MATLAB or CSV.  Every file is written under a temporary name in the target
+folder and renamed into place once it is complete, so an interrupted run never leaves a truncated
+file under a final name.
 """
 
 from __future__ import annotations
 
 import contextlib
 import json
-import math
 import os
 import secrets
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
-from scipy.signal import find_peaks
 
-from .excitation import Indentation, Smooth, WheelFlat
-from .post.spectrum import force_spectrum, spectrum_db
-from .scenario import Scenario
+from ._version import __version__
+
+if TYPE_CHECKING:
+    import xarray as xr
+
+    from .scenario import Scenario
 
 FORMATS = ("nc", "mat", "csv")
-#: Spectral lines reported in the summary, per wheelset (the strongest first).
-SUMMARY_LINES = 5
-# A line must stand this far above the valleys either side of it (dB) to count as one, and lie
-# above this frequency (Hz): below it the zero-padded main lobe of the mean is no line.
-_LINE_PROMINENCE_DB = 3.0
-_LINE_MIN_HZ = 5.0
-_TIME_SERIES = ("position", "contact_force", "rail_displacement", "wheel_displacement",
-                "in_contact", "irregularity")
 
+
+@dataclass(frozen=True)
+class Variable:
+    """One quantity of a results dataset.
+
+    Attributes
+    ----------
+    name : str
+        Its name in the dataset (and in the MATLAB and CSV exports).
+    dims : tuple of str
+        Its dimensions.
+    units : str or None
+        SI units (``None``: a flag or a number without units).
+    long_name : str
+        What it is, in words.
+    standard_name : str or None
+        The CF convention's standard name, where one exists.
+    """
+
+    name: str
+    dims: tuple[str, ...]
+    units: str | None
+    long_name: str
+    standard_name: str | None = None
+
+    @property
+    def attrs(self) -> dict[str, str]:
+        """The netCDF attributes: ``units``, ``long_name`` and ``standard_name`` where set."""
+        out = {"units": self.units, "long_name": self.long_name,
+               "standard_name": self.standard_name}
+        return {key: value for key, value in out.items() if value is not None}
+
+
+_RUN = ("wheelset", "time")
+
+#: The data variables of every results dataset.  Displacements are positive downwards, at the
+#: contact point; the force is positive in compression.
+VARIABLES = (
+    Variable("contact_force", _RUN, "N", "wheel-rail contact force (compression)"),
+    Variable("rail_displacement", _RUN, "m", "rail displacement at the contact (down)"),
+    Variable("wheel_displacement", _RUN, "m", "wheel displacement at the contact (down)"),
+    Variable("in_contact", _RUN, None, "wheel and rail in contact"),
+    Variable("irregularity", _RUN, "m", "combined irregularity at the contact"),
+    Variable("static_load", ("wheelset",), "N", "static wheel load"),
+)
+
+#: The coordinates of every results dataset.
+COORDINATES = (
+    Variable("wheelset", ("wheelset",), None, "wheelset number"),
+    Variable("time", ("time",), "s", "time", "time"),
+    Variable("position", _RUN, "m", "contact position along track"),
+    Variable("sleeper_position", ("sleeper",), "m", "sleeper position"),
+)
+
+#: What a solver provides to :func:`results_dataset` (the rest comes from the scenario).
+SOLVED = tuple(v.name for v in VARIABLES if v.dims == _RUN)
+
+#: The time series written per wheelset by the MATLAB and CSV exports.
+_TIME_SERIES = ("position",) + SOLVED
+
+
+def results_dataset(sc: Scenario, *, solver: str, time: np.ndarray, position: np.ndarray,
+                    data: Mapping[str, np.ndarray], attrs: Mapping | None = None) -> xr.Dataset:
+    """Build the results dataset of a run of ``sc`` from the table of variables.
+
+    Parameters
+    ----------
+    sc : Scenario
+        The scenario run (stored as TOML in the ``scenario`` attribute).
+    solver : str
+        Which solver ran it (the ``solver`` attribute), e.g. ``"time-stepping"``.
+    time : ndarray (n_samples,)
+        The time grid, s.
+    position : ndarray (n_wheelsets, n_samples)
+        Each contact's position along the track, m.
+    data : mapping
+        The arrays of :data:`SOLVED`, each of shape ``(n_wheelsets, n_samples)``.
+    attrs : mapping, optional
+        The solver's own attributes, added to (and overriding) the common ones.
+
+    Returns
+    -------
+    xarray.Dataset
+        The variables of :data:`VARIABLES` on the coordinates of :data:`COORDINATES`: the
+        sleepers are those the contacts pass, from the first position of the rearmost wheelset
+        to the last of the foremost.  Attributes: ``scenario`` (TOML), ``wheelrail_version``,
+        ``solver``, ``speed`` (m/s), ``sleeper_spacing`` (m), ``dt`` (s), ``contact``,
+        ``rotating`` (0 or 1), then the solver's own.
+    """
+    import xarray as xr
+
+    if set(data) != set(SOLVED):
+        raise ValueError(f"a results dataset needs {', '.join(SOLVED)}; got {', '.join(data)}")
+    spacing = sc.track.sleeper_spacing
+    first = int(np.ceil(position[:, 0].min() / spacing - 1e-9))
+    last = int(np.floor(position[:, -1].max() / spacing + 1e-9))
+    values = {**data, "static_load": np.array([ax.static_load for ax in sc.wheelsets])}
+    coords = {"wheelset": np.arange(len(sc.wheelsets)), "time": time, "position": position,
+              "sleeper_position": np.arange(first, last + 1) * spacing}
+    common = {
+        "scenario": sc.to_toml(),
+        "wheelrail_version": __version__,
+        "solver": solver,
+        "speed": sc.speed,
+        "sleeper_spacing": spacing,
+        "dt": sc.dt,
+        "contact": sc.contact,
+        "rotating": int(sc.rotating),
+    }
+    return xr.Dataset(
+        {v.name: xr.Variable(v.dims, values[v.name], v.attrs) for v in VARIABLES},
+        coords={v.name: xr.Variable(v.dims, coords[v.name], v.attrs) for v in COORDINATES},
+        attrs={**common, **(attrs or {})},
+    )
 
 @contextlib.contextmanager
 def staged(paths) -> Iterator[list[Path]]:
@@ -60,7 +173,7 @@ def write_results(res: xr.Dataset, folder, fmt: str = "nc") -> list[Path]:
     Parameters
     ----------
     res : xarray.Dataset
-        A results dataset of :func:`wheelrail.simulate`.
+        A results dataset of :func:`wheelrail.simulate` or :func:`wheelrail.steady_state`.
     folder : str or Path
         Existing folder to write into.
     fmt : {"nc", "mat", "csv"}
@@ -130,121 +243,3 @@ def _write_csv(res: xr.Dataset, path: Path) -> None:
 
 #: The writer of each results file, called with the dataset and the path to write.
 WRITERS = {"results.nc": _write_netcdf, "results.mat": _write_mat, "results.csv": _write_csv}
-
-
-def spectrum_settings(sc: Scenario) -> dict:
-    """Return the window and resolution the paper uses for the kind of irregularity in ``sc``.
-
-    Exponential window (20 dB over 0.5 s) at 2 Hz when a wheelset meets an impact (an indentation
-    or a wheel flat, as the paper's Fig. 16); no window at 1 Hz for smooth wheels and rails (the
-    periodic parametric response over whole bays, Fig. 10); a Hann window at 1 Hz otherwise
-    (polygons, corrugation, roughness: Figs. 11, 14).
-
-    Returns
-    -------
-    dict
-        ``window`` and ``resolution_hz``, keyword arguments of :func:`wheelrail.force_spectrum`.
-    """
-    kinds = {type(item) for axle in sc.wheelsets for item in axle.roughness} - {Smooth}
-    if kinds & {Indentation, WheelFlat}:
-        return {"window": "exponential", "resolution_hz": 2.0}
-    if not kinds:
-        return {"window": "none", "resolution_hz": 1.0}
-    return {"window": "hann", "resolution_hz": 1.0}
-
-
-def spectrum_span(sc: Scenario, wheelset: int, resolution_hz: float) -> tuple[int, int]:
-    """Sleepers ``(first, last)`` over which to take one wheelset's force spectrum.
-
-    The span starts one bay before the first indentation when the scenario has one (so the
-    exponential window begins before the impact), else it is the last fifth of the run (past the
-    start-up ring-out and the switching on of a corrugation: sleepers 120 to 150 of the paper's
-    150-bay runs, as its Figs. 14 and 15); it holds whole bays, at least two and at most
-    ``1/resolution_hz`` long.
-    """
-    spacing = sc.track.sleeper_spacing
-    start = sc.wheelsets[wheelset].position
-    first = math.ceil(start / spacing - 1e-9)
-    last = math.floor((start + sc.n_steps * sc.dt * sc.speed) / spacing + 1e-9)  # last sample
-    if last - first < 2:
-        raise ValueError(
-            f"the run covers {max(last - first, 0)} whole sleeper bay(s) of wheelset {wheelset};"
-            f" a force spectrum needs at least 2: use distance >= {3 * spacing:.4g} m"
-        )
-    longest = max(1, math.floor(sc.speed / (resolution_hz * spacing) * (1.0 - 1e-9)))
-    dents = [item.start for axle in sc.wheelsets for item in axle.roughness
-             if isinstance(item, Indentation) and first < item.start / spacing < last]
-    if dents:
-        begin = max(first, math.floor(min(dents) / spacing) - 1)
-        return begin, min(last, begin + longest)
-    return max(first, last - max(2, (last - first) // 5), last - longest), last
-
-
-def spectra(sc: Scenario, res: xr.Dataset) -> list[xr.DataArray]:
-    """Compute the force spectrum of every wheelset (:func:`spectrum_settings`, span above)."""
-    settings = spectrum_settings(sc)
-    return [
-        force_spectrum(res, k, sleepers=spectrum_span(sc, k, settings["resolution_hz"]),
-                       **settings)
-        for k in range(len(sc.wheelsets))
-    ]
-
-
-def summary(res: xr.Dataset, spectra: list[xr.DataArray]) -> dict:
-    """Collect the key numbers of a run, per wheelset, as plain data (JSON-able).
-
-    Per wheelset: the peak and the minimum contact force (N) and where they occur (m along the
-    track), how far the wheel ran without contact (m: samples out of contact times ``speed*dt``)
-    and where it first lost contact (m, ``None`` if it never did), and the strongest lines of the
-    force spectrum (Hz, N and dB re 1 N; the span and window of the spectrum with them).
-    """
-    step = float(res.attrs["speed"]) * float(res.attrs["dt"])
-    wheelsets = []
-    for k, spectrum in enumerate(spectra):
-        one = res.isel(wheelset=k)
-        force = np.asarray(one["contact_force"], dtype=float)
-        position = np.asarray(one["position"], dtype=float)
-        lost = ~np.asarray(one["in_contact"], dtype=bool)
-        wheelsets.append({
-            "wheelset": k,
-            "static_load_n": float(one["static_load"]),
-            "peak_force_n": float(force.max()),
-            "peak_force_position_m": float(position[force.argmax()]),
-            "min_force_n": float(force.min()),
-            "min_force_position_m": float(position[force.argmin()]),
-            "contact_loss_m": float(lost.sum() * step),
-            "first_contact_loss_position_m": float(position[lost.argmax()]) if lost.any() else None,
-            "spectrum": {
-                "window": spectrum.attrs["window"],
-                "resolution_hz": float(spectrum.attrs["resolution_hz"]),
-                "sleepers": [int(s) for s in spectrum.attrs["sleepers"]],
-            },
-            "spectral_lines": dominant_lines(spectrum),
-        })
-    return {
-        "wheelrail_version": res.attrs["wheelrail_version"],
-        "speed_m_s": float(res.attrs["speed"]),
-        "speed_kmh": float(res.attrs["speed"]) * 3.6,
-        "duration_s": float(res["time"][-1]),
-        "wheelsets": wheelsets,
-    }
-
-
-def dominant_lines(spectrum: xr.DataArray, count: int = SUMMARY_LINES) -> list[dict]:
-    """Find the ``count`` strongest local maxima of an amplitude spectrum (N), strongest first.
-
-    A maximum counts if it stands at least 3 dB above the lower of the two valleys that separate
-    it from higher ground, and lies above 5 Hz.
-    """
-    freq = np.asarray(spectrum["freq_hz"], dtype=float)
-    level = np.asarray(spectrum_db(spectrum), dtype=float)
-    level = np.where(np.isfinite(level), level, np.min(level[np.isfinite(level)], initial=0.0))
-    peaks, _ = find_peaks(level, prominence=_LINE_PROMINENCE_DB)
-    peaks = peaks[freq[peaks] > _LINE_MIN_HZ]
-    strongest = peaks[np.argsort(level[peaks])[::-1][:count]]
-    amplitude = np.asarray(spectrum, dtype=float)
-    return [
-        {"freq_hz": round(float(freq[i]), 3), "amplitude_n": float(amplitude[i]),
-         "level_db": round(float(level[i]), 2)}
-        for i in strongest
-    ]

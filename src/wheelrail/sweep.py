@@ -45,8 +45,11 @@ import tomli_w
 import xarray as xr
 
 from ._toml import table_fields
+from ._version import __version__
 from .post.figures import pyplot
 from .scenario import Scenario
+from .track import rail_table_key
+from .units import kmh_to_ms
 from .wheelset import Wheelset
 
 __all__ = ["plot_peak_force", "run_sweep"]
@@ -296,7 +299,7 @@ def _plan(path_or_spec) -> _Plan:
             data = copy.deepcopy(base)
             for key, value in zip(values, combo, strict=True):
                 if key == SPEED_KEY:
-                    data["speed"] = value / 3.6
+                    data["speed"] = kmh_to_ms(value)
                 else:
                     _set(data, key, value, f"{where}: vary.{key}")
             label = ", ".join(f"{k} = {v!r}" for k, v in zip(values, combo, strict=True))
@@ -305,7 +308,10 @@ def _plan(path_or_spec) -> _Plan:
                 sc = Scenario.from_dict(data)
             except ValueError as err:
                 raise ValueError(f"{where}: {label} makes an invalid scenario: {err}") from err
-            groups.setdefault(_greens_key(sc), []).append(len(runs))
+            rail_table = rail_table_key(sc.track, speed=sc.speed, offsets=sc.offsets,
+                                        f_max_hz=sc.f_max_hz, df_hz=sc.df_hz,
+                                        harmonics=sc.harmonics)
+            groups.setdefault(rail_table, []).append(len(runs))
             runs.append(data)
             labels.append(label)
     # the scenarios written out in full: the results file says what ran without the base files
@@ -401,15 +407,7 @@ def _set(data: dict, key: str, value, where: str) -> None:
             raise ValueError(f"{where}: {here} is a value ({node!r}), not a table or list")
 
 
-def _greens_key(sc: Scenario) -> str:
-    """Return what the scenario's rail Green's function depends on: equal keys share it."""
-    return json.dumps([sc.track.to_dict(), sc.speed, sc.offsets, sc.f_max_hz, sc.df_hz,
-                       sc.harmonics], sort_keys=True)
-
-
 def _dataset(plan: _Plan, summaries: np.ndarray) -> xr.Dataset:
-    from . import __version__
-
     dims = plan.dims + ["wheelset"]
     shape = plan.shape + (plan.n_wheelsets,)
     coords: dict[str, Any] = {key: (key, values) for key, values in plan.values.items()}

@@ -14,9 +14,99 @@ large blocks only need the last ``L`` inputs, so long runs cost ``O(N log L log 
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numba
 import numpy as np
 import scipy.fft
+
+from .contact import ContactLaw, contact_force
+
+
+class RailChannels(NamedTuple):
+    """The rail's transfer channels ``c = (k, j, h)`` kept for a run, and its instantaneous weight.
+
+    Attributes
+    ----------
+    kernels : ndarray (n_channels, n_lags), complex
+        Weights ``K_c[m]`` of every channel (m/N), the phase of the source's start folded in.
+    source, target, harmonic : ndarray (n_channels,), int
+        The wheelset whose force feeds a channel (``j``), the one it displaces (``k``) and the
+        row of ``phase`` it is modulated by (``h``).
+    phase : ndarray (n_harmonics, n_samples), complex
+        Each harmonic's phase at each observation time.
+    instantaneous : ndarray (n_wheelsets, n_samples)
+        The weight of a wheelset's own force at the same step in its rail displacement, m/N.
+    """
+
+    kernels: np.ndarray
+    source: np.ndarray
+    target: np.ndarray
+    harmonic: np.ndarray
+    phase: np.ndarray
+    instantaneous: np.ndarray
+
+
+class WheelRecursions(NamedTuple):
+    """Every wheelset's recursion coefficients (:class:`~.kernels.WheelRecursion`), stacked.
+
+    The modal arrays have the shape ``(n_wheelsets, n_modes)``, padded with zero modes to the
+    largest number of modes; ``inv_mass`` (1/kg) and ``instantaneous`` (m/N) are per wheelset;
+    ``dt`` is the time step, s.
+    """
+
+    E: np.ndarray
+    a: np.ndarray
+    b: np.ndarray
+    amp: np.ndarray
+    inv_mass: np.ndarray
+    instantaneous: np.ndarray
+    dt: float
+
+
+class Drive(NamedTuple):
+    """What moves each contact, known before the run (arrays over wheelsets and steps).
+
+    Attributes
+    ----------
+    static : ndarray (n_wheelsets, n_samples)
+        The static rail deflection under each wheelset, m.
+    irregularity : ndarray (n_wheelsets, n_samples)
+        The combined irregularity at each contact, m.
+    level, drift : ndarray (n_wheelsets,)
+        The wheel's displacement at ``t = 0`` (m, Eq. A.20) and the velocity it starts with (m/s).
+    """
+
+    static: np.ndarray
+    irregularity: np.ndarray
+    level: np.ndarray
+    drift: np.ndarray
+
+
+class WheelStates(NamedTuple):
+    """The wheels' recursion states, carried from step to step (updated in place).
+
+    ``modal`` (n_wheelsets, n_modes), complex; ``rigid`` (n_wheelsets, 2): ``int f`` and
+    ``int (t - tau) f``.
+    """
+
+    modal: np.ndarray
+    rigid: np.ndarray
+
+
+class Histories(NamedTuple):
+    """The run's output arrays, shape (n_wheelsets, n_samples), filled step by step.
+
+    ``force`` (N, dynamic part), ``rail_history`` (m, the rail displacement due to the forces
+    outside the block being solved, which :class:`OnlineSchedule` adds), ``rail`` and ``wheel``
+    (m, the displacements at the contact), ``in_contact`` (bool).
+    """
+
+    force: np.ndarray
+    rail_history: np.ndarray
+    rail: np.ndarray
+    wheel: np.ndarray
+    in_contact: np.ndarray
 
 
 class OnlineSchedule:
@@ -24,13 +114,8 @@ class OnlineSchedule:
 
     Parameters
     ----------
-    kernels : ndarray (n_channels, n_lags), complex
-        Weights ``K_c[m]`` of every channel; lag 0 is never used here (the step solves it).
-    source, target, harmonic : ndarray (n_channels,), int
-        The wheelset whose force feeds a channel (``j``), the one it displaces (``k``) and the
-        row of ``phase`` it is modulated by (``h``).
-    phase : ndarray (n_harmonics, n_samples), complex
-        Each harmonic's phase at each observation time.
+    rail : RailChannels
+        The channels (lag 0 of their weights is never used here: the step solves it).
     force, history : ndarray (n_wheelsets, n_samples)
         The forces the solver fills in, and the rail displacement from the history outside the
         block being solved, which the schedule adds to.
@@ -39,14 +124,12 @@ class OnlineSchedule:
         convolution directly (``O(N^2)``, the reference the FFT route is tested against).
     """
 
-    def __init__(self, kernels, source, target, harmonic, phase, force, history, leaf):
-        self.kernels = kernels
-        self.source = source
-        self.harmonic = harmonic
-        self.phase = phase
+    def __init__(self, rail: RailChannels, force, history, leaf):
+        kernels, source, target, harmonic = rail.kernels, rail.source, rail.target, rail.harmonic
+        self.phase = rail.phase
         self.force = force
         self.history = history
-        self.n_samples = phase.shape[1]
+        self.n_samples = rail.phase.shape[1]
         self.leaf = leaf
         n_lags = kernels.shape[1]
         self.cap = 1 << int(np.ceil(np.log2(max(n_lags - 1, 1))))  # >= the longest lag
@@ -103,35 +186,6 @@ class OnlineSchedule:
 
 
 @numba.njit(cache=True)
-def _contact_force(b, d, p0, c_hertz, linear, inv_k_lin, guess):
-    """Solve ``b + d f = C (p0 + f)^(2/3)`` (Eq. A.18) for ``f``; return ``(f, in_contact)``.
-
-    With ``F = p0 + f`` and ``e = b - d p0`` it reads ``e + d F = C F^(2/3)``; ``d < 0``, so there
-    is one positive root if ``e > 0`` and none otherwise (contact lost, ``F = 0``).  In
-    ``s = F^(1/3)``, ``phi(s) = -d s^3 + C s^2 - e`` is increasing and convex for ``s > 0``:
-    Newton's method started at or above the root decreases monotonically onto it, which is the
-    safeguard (the start is the warm guess if it lies above the root, else an upper bound).
-    ``linear``: the spring ``C p0^(2/3) + f/k`` instead, a linear equation.
-    """
-    if linear:
-        return (b - c_hertz * p0 ** (2.0 / 3.0)) / (inv_k_lin - d), True
-    e = b - d * p0
-    if e <= 0.0:
-        return -p0, False
-    s = guess ** (1.0 / 3.0) if guess > 0.0 else 0.0
-    if s <= 0.0 or (-d * s + c_hertz) * s * s - e < 0.0:
-        s = min(np.sqrt(e / c_hertz), (e / -d) ** (1.0 / 3.0))
-    for _ in range(100):
-        phi = (-d * s + c_hertz) * s * s - e
-        slope = (-3.0 * d * s + 2.0 * c_hertz) * s
-        step = phi / slope
-        s -= step
-        if step <= 1e-15 * s:
-            break
-    return s * s * s - p0, True
-
-
-@numba.njit(cache=True)
 def wheel_predict(modal, rigid, E, coef_a, amp, inv_mass, dt, f_prev):
     """Advance one wheel's recursion by a step with ``f_n = 0``; return the part known, m.
 
@@ -176,40 +230,62 @@ def wheel_convolution(force, E, coef_a, coef_b, amp, inv_mass, inst, dt):
 
 
 @numba.njit(cache=True)
-def solve_block(lo, hi, force, history, kernels, source, target, harmonic, phase, inst_rail,
-                static, rough, level, drift, c_hertz, p0, linear, inv_k_lin, E, coef_a, coef_b,
-                amp, inv_mass, inst_wheel, dt, modal, rigid, w_rail, w_wheel, touching):
+def solve_block(lo, hi, rail, wheels, law, drive, states, out):
     """Solve the contact equations for steps ``lo..hi-1`` (A.15-A.18).
 
-    The rail history from outside the block is in ``history``; inside the block it is summed
-    directly.  The wheel states ``modal`` (n_wheelsets, n_modes) and ``rigid`` (n_wheelsets, 2)
-    carry the exact recursion from step to step.  Step 0 is the static state (f = 0); the wheel
-    displacement starts at ``level`` with velocity ``drift``.
+    ``rail`` (:class:`RailChannels`), ``wheels`` (:class:`WheelRecursions`), ``law``
+    (:class:`~.contact.ContactLaw`) and ``drive`` (:class:`Drive`) are read; ``states``
+    (:class:`WheelStates`) carries the exact wheel recursion from step to step and ``out``
+    (:class:`Histories`) is filled.  The rail history from outside the block is in
+    ``out.rail_history``; inside the block it is summed directly.  Step 0 is the static state
+    (f = 0); the wheel displacement starts at ``drive.level`` with velocity ``drive.drift``.
     """
+    force = out.force
     n_ws = force.shape[0]
-    n_ch, n_lags = kernels.shape
-    rail = np.empty(n_ws)
+    n_ch, n_lags = rail.kernels.shape
+    dt = wheels.dt
+    w_rail = np.empty(n_ws)
     for n in range(max(lo, 1), hi):
         for k in range(n_ws):
-            rail[k] = static[k, n] + history[k, n]
+            w_rail[k] = drive.static[k, n] + out.rail_history[k, n]
         first = max(lo, n - n_lags + 1)
         for c in range(n_ch):
-            j = source[c]
+            j = rail.source[c]
             acc = 0.0j
             for i in range(first, n):
-                acc += kernels[c, n - i] * force[j, i]
-            rail[target[c]] += (phase[harmonic[c], n] * acc).real
+                acc += rail.kernels[c, n - i] * force[j, i]
+            w_rail[rail.target[c]] += (rail.phase[rail.harmonic[c], n] * acc).real
         for k in range(n_ws):
             f_prev = force[k, n - 1]
-            known = wheel_predict(modal[k], rigid[k], E[k], coef_a[k], amp[k], inv_mass[k], dt,
-                                  f_prev)
-            start = level[k] + drift[k] * n * dt
-            b = start - known - rail[k] + rough[k, n]
-            d = -(inst_wheel[k] + inst_rail[k, n])
-            f, touch = _contact_force(b, d, p0[k], c_hertz[k], linear, inv_k_lin[k],
-                                      p0[k] + f_prev)
-            wheel_commit(modal[k], rigid[k], coef_b[k], dt, f_prev, f)
+            known = wheel_predict(states.modal[k], states.rigid[k], wheels.E[k], wheels.a[k],
+                                  wheels.amp[k], wheels.inv_mass[k], dt, f_prev)
+            start = drive.level[k] + drive.drift[k] * n * dt
+            b = start - known - w_rail[k] + drive.irregularity[k, n]
+            d = -(wheels.instantaneous[k] + rail.instantaneous[k, n])
+            f, touch = contact_force(law, k, b, d, law.static_load[k] + f_prev)
+            wheel_commit(states.modal[k], states.rigid[k], wheels.b[k], dt, f_prev, f)
             force[k, n] = f
-            w_rail[k, n] = rail[k] + inst_rail[k, n] * f
-            w_wheel[k, n] = start - known - inst_wheel[k] * f
-            touching[k, n] = touch
+            out.rail[k, n] = w_rail[k] + rail.instantaneous[k, n] * f
+            out.wheel[k, n] = start - known - wheels.instantaneous[k] * f
+            out.in_contact[k, n] = touch
+
+
+def run_steps(rail: RailChannels, wheels: WheelRecursions, law: ContactLaw, drive: Drive,
+              leaf: int) -> Histories:
+    """Step through the whole run: the online schedule around :func:`solve_block`.
+
+    Returns the filled :class:`Histories` (``force`` is the dynamic force, 0 at step 0, where
+    ``rail`` and ``wheel`` hold the static state and ``in_contact`` is true).
+    """
+    shape = drive.static.shape
+    out = Histories(force=np.zeros(shape), rail_history=np.zeros(shape), rail=np.zeros(shape),
+                    wheel=np.zeros(shape), in_contact=np.ones(shape, dtype=bool))
+    out.rail[:, 0] = drive.static[:, 0]
+    out.wheel[:, 0] = drive.level
+    states = WheelStates(modal=np.zeros_like(wheels.E), rigid=np.zeros((shape[0], 2)))
+
+    def solve(lo, hi):
+        solve_block(lo, hi, rail, wheels, law, drive, states, out)
+
+    OnlineSchedule(rail, out.force, out.rail_history, leaf).run(solve)
+    return out

@@ -27,7 +27,7 @@ import numpy as np
 from .._validate import finite_array
 from ..track.greens import RailGreensFunction, keys_cubic
 from ..wheelset.modal import WheelsetGreensFunctions
-from .convolution import wheel_convolution
+from .convolution import WheelRecursions, wheel_convolution
 
 _GAUSS_POINTS = 3  # per table interval: exact for the cubic interpolant times the linear hat
 _CHUNK_NODES = 1 << 15  # quadrature nodes evaluated at once (bounds the temporary memory)
@@ -175,6 +175,23 @@ def wheel_recursion(wg: WheelsetGreensFunctions, dt: float) -> WheelRecursion:
     inv_m = 1.0 / wg.half_mass
     inst = float(np.sum(amp * b.imag) + dt * dt * inv_m / 6.0)
     return WheelRecursion(E=E, a=a, b=b, amp=amp, inv_mass=inv_m, instantaneous=inst, dt=dt)
+
+
+def stack_recursions(recursions, dt: float) -> WheelRecursions:
+    """Stack every wheelset's :class:`WheelRecursion`, padded with zero modes to a common count."""
+    n_modes = max(1, max(r.E.size for r in recursions))
+    shape = (len(recursions), n_modes)
+    E = np.zeros(shape, complex)
+    a = np.zeros(shape, complex)
+    b = np.zeros(shape, complex)
+    amp = np.zeros(shape)
+    for k, r in enumerate(recursions):
+        n = r.E.size
+        E[k, :n], a[k, :n], b[k, :n], amp[k, :n] = r.E, r.a, r.b, r.amp
+    return WheelRecursions(E=E, a=a, b=b, amp=amp,
+                           inv_mass=np.array([r.inv_mass for r in recursions]),
+                           instantaneous=np.array([r.instantaneous for r in recursions]),
+                           dt=float(dt))
 
 
 def _phi1(x: np.ndarray) -> np.ndarray:

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from .._validate import finite_array, positive
-from ..contact import hertz_stiffness
+from ..interaction.contact import hertz_stiffness
 from ..scenario import Scenario
 from ..track.api import track_receptance
 from ..track.params import Track

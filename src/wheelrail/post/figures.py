@@ -20,6 +20,7 @@ import numpy as np
 from ..track.api import rail_greens_function, track_receptance
 from ..track.greens import RailGreensFunction
 from ..track.params import Track
+from ..units import kmh_to_ms, ms_to_kmh
 
 if TYPE_CHECKING:
     from ..wheelset import Wheelset
@@ -94,7 +95,7 @@ def figure_4(gf: RailGreensFunction, path: Path, wheelset: Wheelset | None = Non
     rail_moving = np.abs(gf.receptance(0.0, mid_span))[keep]
     fig, ax = plt.subplots(figsize=(8, 5))
     ax.loglog(freq, rail_still, "k-", label="rail, stationary load")
-    ax.loglog(freq, rail_moving, "k--", label=f"rail, load at {speed * 3.6:.0f} km/h")
+    ax.loglog(freq, rail_moving, "k--", label=f"rail, load at {ms_to_kmh(speed):.0f} km/h")
     out: dict[str, list[float] | float | None] = {
         "rail_on_pad_peak_hz": local_peaks(freq, rail_still, 100, 400, 1),
         "pinned_pinned_peak_hz": local_peaks(freq, rail_still, 700, 1200, 1),
@@ -105,7 +106,8 @@ def figure_4(gf: RailGreensFunction, path: Path, wheelset: Wheelset | None = Non
         still = np.abs(wheelset_receptance(wheelset, freq, speed=0.0))
         moving = np.abs(wheelset_receptance(wheelset, freq, speed=speed))
         ax.loglog(freq, still, "b-", lw=0.8, label="wheel, not rotating")
-        ax.loglog(freq, moving, "r-", lw=0.8, label=f"wheel, rotating at {speed * 3.6:.0f} km/h")
+        ax.loglog(freq, moving, "r-", lw=0.8,
+                  label=f"wheel, rotating at {ms_to_kmh(speed):.0f} km/h")
         crossing = np.flatnonzero(np.diff(np.sign(moving - rail_still)))
         out["p2_crossing_hz"] = round(float(freq[crossing[0]]), 1) if len(crossing) else None
     contact_compliance = 6.58e-10  # m/N, the linearised Hertz spring's receptance in Fig. 4
@@ -159,7 +161,7 @@ def figure_greens(gf: RailGreensFunction, offset: float, path: Path, title: str)
     }
 
 
-def track_figures(out: Path, speed: float = 400 / 3.6, *, df_hz: float = 0.5,
+def track_figures(out: Path, speed: float = kmh_to_ms(400.0), *, df_hz: float = 0.5,
                   wheelset: Wheelset | None = None,
                   track: Track | None = None) -> dict:
     """Draw Figs. 4, 6 and 7 into ``out``; return their key numbers.

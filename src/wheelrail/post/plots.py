@@ -14,15 +14,16 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from ..units import ms_to_kmh
 from .figures import pyplot
 from .spectrum import spectrum_db
+from .summary import dominant_lines
 
 _PANEL_HEIGHT_IN = 2.3
 _WIDTH_IN = 7.5
 _DPI = 150
 # Bays in the close-up of the force: as many as the paper's Figs. 11, 14 and 16 show.
 _CLOSE_UP_BAYS = 5
-_KMH_PER_M_S = 3.6
 
 
 def plot_force(res: xr.Dataset, path, impact: bool = False) -> Path:
@@ -120,8 +121,6 @@ def plot_spectrum(spectra: list[xr.DataArray], res: xr.Dataset, path,
     Path
         ``path``.
     """
-    from ..results import dominant_lines
-
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(_WIDTH_IN, 4.2))
     for k, spectrum in enumerate(spectra):
@@ -158,7 +157,7 @@ def _spaced(lines: list[dict], count: int, gap_hz: float) -> list[dict]:
 
 
 def _title(what: str, res: xr.Dataset) -> str:
-    speed_kmh = float(res.attrs["speed"]) * _KMH_PER_M_S
+    speed_kmh = ms_to_kmh(res.attrs["speed"])
     rotating = "rotating" if int(res.attrs.get("rotating", 1)) else "not rotating"
     return f"{what}: c = {speed_kmh:.4g} km/h, wheelset {rotating}"
 

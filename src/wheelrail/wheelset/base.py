@@ -100,6 +100,14 @@ class Wheelset(TomlForm, ABC):
         """Quasi-static compliance (m/N) of modes above ``f_max_hz`` that the table leaves out."""
         return 0.0
 
+    def prepare(self) -> None:
+        """Build now what the wheelset would otherwise build on first use (its FE model).
+
+        A flexible wheelset builds its finite-element model (or loads it from the disk cache);
+        the other kinds have nothing to build.  No answer depends on it, since every method
+        builds what it needs: it lets the caller choose when the cost is paid (and report it).
+        """
+
     @abstractmethod
     def to_dict(self) -> dict:
         """Plain data (TOML-able) holding every field, with ``kind`` naming the class."""

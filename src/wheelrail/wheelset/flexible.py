@@ -22,6 +22,7 @@ is the approximation the paper also makes).
 from __future__ import annotations
 
 import math
+from collections import OrderedDict
 from dataclasses import asdict, dataclass, field, fields
 from functools import cached_property
 from typing import ClassVar
@@ -47,6 +48,9 @@ BUILD_BLAS_THREADS = 1
 
 #: bump when the cached model changes meaning
 _SCHEMA = 2
+#: speeds whose pole sets a wheelset keeps in memory (the least recently used is dropped first):
+#: a parameter study revisits a few speeds, and each set holds every order's poles and residues
+POLE_SPEEDS_KEPT = 8
 #: required elements per shortest wavelength (shear waves in the axle, bending waves in the web) at
 #: the highest requested frequency. Calibrated by the mesh convergence study (tests): with 24 the
 #: natural frequencies below 4 kHz are within 0.5 % of a mesh twice as fine (the re-entrant corners
@@ -271,6 +275,10 @@ class FlexibleWheelset(Wheelset):
         arrays = cached_arrays("wheelset-fe", self._inputs(), lambda: self._build().to_arrays())
         return BuiltModel.from_arrays(arrays, self.orders)
 
+    def prepare(self) -> None:
+        """Build the FE model now (mesh, matrices, reduction), or load it from the disk cache."""
+        self._model  # noqa: B018 -- the cached property builds it
+
     def _build(self) -> BuiltModel:
         mesh = mesh_wheelset(self.geometry, self.mesh_size)
         with threadpool_limits(limits=BUILD_BLAS_THREADS, user_api="blas"):
@@ -335,22 +343,30 @@ class FlexibleWheelset(Wheelset):
 
     # ------------------------------------------------------------ poles
     @cached_property
-    def _poles(self) -> dict[float, list[PoleSet]]:
-        """The pole sets computed so far, keyed by the spin ``Omega_y`` (rad/s)."""
-        return {}
+    def _poles(self) -> OrderedDict[float, list[PoleSet]]:
+        """The pole sets of the last :data:`POLE_SPEEDS_KEPT` spins ``Omega_y`` (rad/s) used."""
+        return OrderedDict()
 
     def pole_sets(self, speed: float) -> list[PoleSet]:
-        """Poles and residues of every order and damping branch at train speed ``speed`` (m/s)."""
+        """Poles and residues of every order and damping branch at train speed ``speed`` (m/s).
+
+        The sets of the last :data:`POLE_SPEEDS_KEPT` speeds asked for are kept in memory.
+        """
         omega = self.rotation_speed(speed)
         key = float(omega)
-        if key not in self._poles:
-            sets = []
-            for m in range(self.orders + 1):
-                sets += order_poles(
-                    self.reduced_order(m), m, omega, self.loss_factor, self.stress_stiffening
-                )
-            self._poles[key] = sets
-        return self._poles[key]
+        kept = self._poles
+        if key in kept:
+            kept.move_to_end(key)
+            return kept[key]
+        sets = []
+        for m in range(self.orders + 1):
+            sets += order_poles(
+                self.reduced_order(m), m, omega, self.loss_factor, self.stress_stiffening
+            )
+        kept[key] = sets
+        while len(kept) > POLE_SPEEDS_KEPT:
+            kept.popitem(last=False)  # the least recently used speed
+        return sets
 
     def _resonances(self, speed: float, load: str | None, f_max_hz: float) -> list[tuple]:
         """Physical fixed-frame poles with ``0 < Re p <= 2*pi*f_max``: ``(order, p, residue)``."""

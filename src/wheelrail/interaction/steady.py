@@ -48,14 +48,17 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from . import cache
-from .contact import hertz_constant, hertz_stiffness
-from .excitation import Excitation, irregularity
-from .scenario import Scenario
-from .track.greens import band_limit
-from .track.moving import Quadrature, moving_harmonics
-from .wheelset import wheelset_greens_functions
-from .wheelset.modal import rigid_receptance
+from .. import cache
+from .._validate import instance
+from ..excitation import Excitation, irregularity
+from ..results import results_dataset
+from ..scenario import Scenario
+from ..track.greens import band_limit
+from ..track.moving import Quadrature, moving_harmonics
+from ..wheelset.modal import WheelsetGreensFunctions, rigid_receptance
+from .contact import ContactLaw
+from .progress import Reporter, reporter, stage
+from .system import System, time_grid, wheelset_models
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -138,7 +141,8 @@ class SteadyHarmonics:
         return {n: out[:, i * m : (i + 1) * m].real.T for i, n in enumerate(names)}
 
 
-def steady_state(sc: Scenario, *, bays: int | None = None) -> xr.Dataset:
+def steady_state(sc: Scenario | System, *, bays: int | None = None,
+                 progress=None) -> xr.Dataset:
     """Compute the periodic (or quasi-periodic) steady state of a scenario, by Fourier series.
 
     The independent second solver (paper Ref. [13]; equations in the module docstring): exact for
@@ -148,26 +152,33 @@ def steady_state(sc: Scenario, *, bays: int | None = None) -> xr.Dataset:
 
     Parameters
     ----------
-    sc : Scenario
-        Track, speed, wheelsets, loads and irregularities.  The output is sampled on the time
-        stepper's grid ``t_n = n sc.dt`` over ``sc.distance``; ``sc.f_max_hz`` and
-        ``sc.harmonics`` set the rail's band and harmonics as for the time stepper.
+    sc : Scenario or System
+        Track, speed, wheelsets, loads and irregularities (a built
+        :class:`~wheelrail.interaction.System` lends its wheelset models and contact law).  The
+        output is sampled on the time stepper's grid ``t_n = n sc.dt`` over ``sc.distance``;
+        ``sc.f_max_hz`` and ``sc.harmonics`` set the rail's band and harmonics as for the time
+        stepper.
     bays : int, optional
         Period of the rail irregularities in sleeper bays.  Default: found by sampling them (the
         smallest whole number up to 2000 over which they repeat).  Wheel irregularities must repeat
         every revolution (``2 pi R`` of rolled distance).
+    progress : callable, None or False
+        Receives a :class:`~wheelrail.interaction.Stage` as each stage starts and ends (the
+        wheelset models, the rail's receptance at the lines, the line equations).  ``None`` or
+        ``False``: silent.
 
     Returns
     -------
     xarray.Dataset
-        The results layout of ``wr.simulate`` (``contact_force``, ``rail_displacement``,
-        ``wheel_displacement``, ``in_contact``, ``irregularity``, ``static_load``; coordinates
-        ``time``, ``position``, ``sleeper_position``) with attributes
-        ``solver = "fourier-series"``, ``contact = "linear"``, ``scenario_contact`` (what the
-        scenario asked for) and ``rail_period_bays`` (0 without rail irregularities).  A rail
-        irregularity must repeat along the whole run (at least two periods back from the front
-        wheelset's final position).  ``in_contact`` is ``contact_force > 0``: a linear spring
-        never separates, but where it pulls the result is not physical.
+        The results layout of ``wr.simulate`` (:func:`wheelrail.results.results_dataset`:
+        ``contact_force``, ``rail_displacement``, ``wheel_displacement``, ``in_contact``,
+        ``irregularity``, ``static_load``; coordinates ``time``, ``position``,
+        ``sleeper_position``) with attributes ``solver = "fourier-series"``,
+        ``contact = "linear"``, ``scenario_contact`` (what the scenario asked for) and
+        ``rail_period_bays`` (0 without rail irregularities).  A rail irregularity must repeat
+        along the whole run (at least two periods back from the front wheelset's final
+        position).  ``in_contact`` is ``contact_force > 0``: a linear spring never separates,
+        but where it pulls the result is not physical.
 
     Raises
     ------
@@ -176,68 +187,53 @@ def steady_state(sc: Scenario, *, bays: int | None = None) -> xr.Dataset:
         deeper than the static compression ``C P_0^(2/3)`` (the linear spring would pull: use
         ``wr.simulate`` with ``contact="hertz"``).
     """
-    from . import __version__
-
+    system, sc, report = _arguments(sc, bays, progress)
     period_bays = _rail_periods(sc, bays)
-    harm = _solve(sc, period_bays)
-    t = np.arange(sc.n_steps + 1) * sc.dt
+    harm = _solve(sc, period_bays, system, report)
+    t, position = time_grid(sc)
     hist = harm.evaluate(t)
-    position = sc.positions[:, None] + sc.speed * t[None, :]
     z = _periodic_irregularity(sc, period_bays, position)
-    L = sc.track.sleeper_spacing
-    first = math.ceil(sc.positions.min() / L - 1e-9)
-    last = math.floor((sc.positions.max() + sc.distance) / L + 1e-9)
-    dims = ("wheelset", "time")
-    data = {
-        "contact_force": (dims, hist["force"], {"units": "N", "long_name": "contact force"}),
-        "rail_displacement": (dims, hist["rail"],
-                              {"units": "m", "long_name": "rail displacement (down)"}),
-        "wheel_displacement": (dims, hist["wheel"],
-                               {"units": "m", "long_name": "wheel displacement (down)"}),
-        "in_contact": (dims, hist["force"] > 0.0, {"long_name": "compressive contact force"}),
-        "irregularity": (dims, z, {"units": "m", "long_name": "irregularity at the contact"}),
-        "static_load": (("wheelset",), np.array([a.static_load for a in sc.wheelsets]),
-                        {"units": "N", "long_name": "static wheel load"}),
-    }
-    coords = {
-        "wheelset": np.arange(len(sc.wheelsets)),
-        "time": ("time", t, {"units": "s"}),
-        "position": (dims, position, {"units": "m", "long_name": "contact position"}),
-        "sleeper_position": ("sleeper", np.arange(first, last + 1) * L, {"units": "m"}),
-    }
-    attrs = {
-        "solver": "fourier-series",
-        "wheelrail_version": __version__,
-        "speed": sc.speed,
-        "sleeper_spacing": L,
-        "dt": sc.dt,
-        "contact": "linear",
-        "scenario_contact": sc.contact,  # "hertz" here means it was linearised
-        "rotating": int(sc.rotating),
-        "rail_period_bays": max(harm.bays.values(), default=0),  # 0: no rail irregularity
-    }
-    import xarray as xr
-
-    return xr.Dataset(data, coords=coords, attrs=attrs)
+    return results_dataset(
+        sc, solver="fourier-series", time=t, position=position,
+        data={"contact_force": hist["force"], "rail_displacement": hist["rail"],
+              "wheel_displacement": hist["wheel"], "in_contact": hist["force"] > 0.0,
+              "irregularity": z},
+        attrs={"contact": "linear",
+               "scenario_contact": sc.contact,  # "hertz" here means it was linearised
+               "rail_period_bays": max(harm.bays.values(), default=0)},  # 0: no rail irregularity
+    )
 
 
-def solve_harmonics(sc: Scenario, *, bays: int | None = None) -> SteadyHarmonics:
-    """Solve the steady state line by line (see :func:`steady_state` for ``bays`` and errors)."""
-    return _solve(sc, _rail_periods(sc, bays))
+def solve_harmonics(sc: Scenario | System, *, bays: int | None = None,
+                    progress=None) -> SteadyHarmonics:
+    """Solve the steady state line by line (see :func:`steady_state` for the arguments, errors)."""
+    system, sc, report = _arguments(sc, bays, progress)
+    return _solve(sc, _rail_periods(sc, bays), system, report)
 
 
-def _solve(sc: Scenario, period_bays: dict) -> SteadyHarmonics:
+def _arguments(sc, bays, progress) -> tuple[System | None, Scenario, Reporter]:
+    """Check the arguments; return the system given (or ``None``), its scenario and the reporter."""
+    instance("sc", sc, (Scenario, System), "wr.Scenario(...)")
+    if bays is not None and (isinstance(bays, bool) or int(bays) != bays or bays < 1):
+        raise ValueError(f"bays must be a whole number >= 1, got {bays!r}")
+    if isinstance(sc, System):
+        return sc, sc.scenario, reporter(progress)
+    return None, sc, reporter(progress)
+
+
+def _solve(sc: Scenario, period_bays: dict, system: System | None,
+           report: Reporter) -> SteadyHarmonics:
     """Solve for the orbits of :func:`solve_harmonics` with the rail periods known.
 
-    ``period_bays`` holds the periods in bays, keyed by the ``id`` of each irregularity.
+    ``period_bays`` holds the periods in bays, keyed by the ``id`` of each irregularity; the
+    wheelset models and the contact law come from ``system`` if one was given.
     """
     L = sc.track.sleeper_spacing
     w_s = 2.0 * math.pi * sc.speed / L
     n_w = len(sc.wheelsets)
-    radius = np.array([a.wheelset.radius for a in sc.wheelsets])
-    load = np.array([a.static_load for a in sc.wheelsets])
+    law = system.contact if system is not None else ContactLaw.of(sc.wheelsets, linear=True)
     lines = _irregularity_lines(sc, period_bays)
-    _check_depth(sc, period_bays)
+    _check_depth(sc, period_bays, law.compression)
 
     # Orbits by base frequency b = Omega mod w_s (keyed to 1e-9 of w_s, far below any physics).
     key_of: dict[int, list[tuple[int, float, complex]]] = {}
@@ -264,15 +260,13 @@ def _solve(sc: Scenario, period_bays: dict) -> SteadyHarmonics:
         plans.append((base, p_first, omega, z))
 
     in_band = np.concatenate([o[np.abs(o) < band] for _, _, o, _ in plans])
-    rail = _RailLines(sc, np.abs(in_band))
-    wg = [wheelset_greens_functions(a.wheelset, speed=sc.speed if sc.rotating else 0.0)
-          for a in sc.wheelsets]
-    k_h = np.array([hertz_stiffness(p, r) for r, p in zip(radius, load, strict=True)])
-    compression = np.array([hertz_constant(r) * p ** (2.0 / 3.0)
-                            for r, p in zip(radius, load, strict=True)])
-    orbits = []
-    for base, p_first, omega, z in plans:
-        orbits.append(_solve_orbit(sc, rail, wg, k_h, compression, load, base, p_first, omega, z))
+    with stage(report, "rail receptance at the lines", f"{in_band.size} lines,"
+               f" {2 * J + 1} harmonics, {len(sc.offsets)} offset(s)"):
+        rail = _RailLines(sc, np.abs(in_band))
+    wheels = system.wheelsets if system is not None else wheelset_models(sc, report)
+    with stage(report, "line equations", f"{len(plans)} orbit(s), {n_w} wheelset(s)"):
+        orbits = [_solve_orbit(sc, rail, wheels, law, base, p_first, omega, z)
+                  for base, p_first, omega, z in plans]
     named = {repr(item): period_bays[id(item)] for axle in sc.wheelsets for item in axle.roughness
              if item.on == "rail"}
     return SteadyHarmonics(tuple(orbits), w_s, named)
@@ -318,7 +312,8 @@ class _RailLines:
         return out
 
 
-def _solve_orbit(sc, rail, wg, k_h, compression, load, base, p_first, omega, z):
+def _solve_orbit(sc: Scenario, rail: _RailLines, wheels: tuple[WheelsetGreensFunctions, ...],
+                 law: ContactLaw, base, p_first, omega, z) -> Orbit:
     """Assemble and solve the linear system of one orbit (module docstring)."""
     n_w, n_p = z.shape
     J = sc.harmonics
@@ -342,19 +337,19 @@ def _solve_orbit(sc, rail, wg, k_h, compression, load, base, p_first, omega, z):
     dynamic[zero] = False
     r_wheel = np.zeros((n_w, n_p), dtype=complex)
     f_hz = omega[dynamic] / (2.0 * math.pi)
-    for k, g in enumerate(wg):
+    for k, g in enumerate(wheels):
         r_wheel[k, dynamic] = rigid_receptance(g.half_mass, f_hz) + g.modes.receptance(f_hz)
     force = np.zeros((n_w, n_p), dtype=complex)
-    force[:, zero] = load[:, None]
+    force[:, zero] = law.static_load[:, None]
     unknown = np.tile(dynamic, n_w)
     matrix = coupling[np.ix_(unknown, unknown)] + np.diag(
-        (r_wheel + 1.0 / k_h[:, None])[:, dynamic].ravel())
+        (r_wheel + law.compliance[:, None])[:, dynamic].ravel())
     rhs = z[:, dynamic].ravel() - coupling[np.ix_(unknown, ~unknown)] @ force[:, ~dynamic].ravel()
     force[:, dynamic] = np.linalg.solve(matrix, rhs).reshape(n_w, -1)
     rail_disp = (coupling @ force.ravel()).reshape(n_w, n_p)
     wheel = -r_wheel * force
     # The Omega = 0 line: the contact equation fixes the free wheelset's mean position.
-    wheel[:, zero] = compression[:, None] + rail_disp[:, zero] - z[:, zero]
+    wheel[:, zero] = law.compression[:, None] + rail_disp[:, zero] - z[:, zero]
     return Orbit(base, omega, p_first, force, rail_disp, wheel, z)
 
 
@@ -365,10 +360,6 @@ def _rail_periods(sc: Scenario, bays: int | None) -> dict:
     for: the smallest ``N`` with ``z(x + N L) = z(x)`` over the whole span the wheelsets travel
     (at least two periods, ending at the front wheelset's final position).
     """
-    if not isinstance(sc, Scenario):
-        raise ValueError(f"sc must be a wheelrail.Scenario, got {type(sc).__name__}")
-    if bays is not None and (isinstance(bays, bool) or int(bays) != bays or bays < 1):
-        raise ValueError(f"bays must be a whole number >= 1, got {bays!r}")
     L = sc.track.sleeper_spacing
     candidates = range(1, _MAX_BAYS + 1) if bays is None else [int(bays)]
     # Samples at (about) the time stepper's spacing, a whole number per bay so that a shift by
@@ -469,18 +460,16 @@ def _periodic_irregularity(sc: Scenario, period_bays: dict, position: np.ndarray
     return z
 
 
-def _check_depth(sc: Scenario, period_bays: dict) -> None:
+def _check_depth(sc: Scenario, period_bays: dict, compression: np.ndarray) -> None:
     """Refuse an irregularity deeper than the static compression (a linear spring would pull)."""
-    t = np.arange(sc.n_steps + 1) * sc.dt
-    position = sc.positions[:, None] + sc.speed * t[None, :]
+    _, position = time_grid(sc)
     z = _periodic_irregularity(sc, period_bays, position)
     for k, axle in enumerate(sc.wheelsets):
-        compression = hertz_constant(axle.wheelset.radius) * axle.static_load ** (2.0 / 3.0)
         depth = z[k].mean() - z[k].min()
-        if depth > compression:
+        if depth > compression[k]:
             raise ValueError(
                 f"the irregularity of wheelset {k} ({list(axle.roughness)!r}) is {depth:.3g} m"
-                f" deep, more than the static compression C P0^(2/3) = {compression:.3g} m: the"
+                f" deep, more than the static compression C P0^(2/3) = {compression[k]:.3g} m: the"
                 " linearised contact spring would pull the wheel; use wr.simulate with"
                 " contact='hertz'"
             )
