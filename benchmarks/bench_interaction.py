@@ -5,7 +5,8 @@ warm (Green's functions from the disk cache, Numba compiled by a first call); pr
 size, the wall time, the rail transfer channels kept and the peak resident memory.
 
 * one and two wheelsets (0, -2.5 m), 150 bays at 400 km/h at the default dt = 3.125e-5 s
-  (28 080 steps; half the paper's step, see Scenario.dt);
+  (28 080 steps; half the paper's step, see Scenario.dt): the whole of ``wr.simulate(sc)``, and
+  the time stepping alone, ``wr.simulate(system)`` on a system built beforehand;
 * cost for N, 2N, 4N, 8N steps (one wheelset, rail memory never cut), with ``t/(N log2(N)^2)``;
 * the decay of the rail transfer terms with the distance between wheelsets (the bound used to
   drop them: the sum of the absolute weights, relative to the driving point's);
@@ -63,6 +64,9 @@ def main(quick: bool, train: bool) -> None:
               f"{res.attrs['rail_channels_kept']}/{res.attrs['rail_channels_total']} rail channels:"
               f" {t:.3f} s wall, {cpu:.3f} s CPU (best of 3); peak force "
               f"{float(res.contact_force.max()) / 1e3:.1f} kN")
+        system = wr.interaction.System.build(sc)
+        t, cpu, _ = best_of(lambda system=system: wr.simulate(system))
+        print(f"  of which the time stepping (system built): {t:.3f} s wall, {cpu:.3f} s CPU")
 
     print("\ncost against the number of steps N (one wheelset, memory never cut)")
     base = 1755 // (8 if quick else 1)

@@ -231,3 +231,37 @@ def test_spectrum_follows_the_papers_choice_of_window_and_span():
     assert summary.spectrum_span(long_run, 0, 2.0) == (515, 600)
     with pytest.raises(ValueError, match="at least 2"):
         summary.spectrum_span(scenario(distance=1.5 * L), 0, 1.0)
+
+
+def test_speed_kmh_option_and_its_deprecated_spelling(small, tmp_path):
+    out = tmp_path / "out"
+    assert _run(small, "--out", out, "--speed-kmh", "300", "--quiet").exit_code == 0
+    with xr.open_dataset(out / "results.nc") as res:
+        assert res.attrs["speed"] == pytest.approx(300 / 3.6)
+    old = _run(small, "--out", out, "--speed", "250")
+    assert old.exit_code == 0, old.output
+    assert old.stderr.count("deprecated") == 1 and "--speed-kmh" in old.stderr
+    with xr.open_dataset(out / "results.nc") as res:
+        assert res.attrs["speed"] == pytest.approx(250 / 3.6)
+    assert "deprecated" not in _run(small, "--out", out, "--speed-kmh", "250").stderr
+    _fails_with_one_line(_run(small, "--out", out, "--speed", "250", "--speed-kmh", "250"),
+                         "--speed-kmh")
+    line = _fails_with_one_line(_run(small, "--out", out, "--speed-kmh", "-5"), "--speed-kmh -5")
+    assert "km/h" in line and "m/s" not in line
+
+
+def test_run_without_a_file_runs_the_reports_indentation_case(tmp_path, monkeypatch):
+    from wheelrail.interaction import System
+    from wheelrail.report import cases
+
+    built = []
+
+    def build(sc, progress=None):
+        built.append(sc)
+        raise KeyboardInterrupt  # stop before the work: only the scenario is checked here
+
+    monkeypatch.setattr(System, "build", staticmethod(build))
+    assert _run("--out", tmp_path / "out").exit_code == 130
+    assert built[0].to_toml() == cases.indentation().to_toml()
+    assert _run("--out", tmp_path / "out", "--speed-kmh", "300").exit_code == 130
+    assert built[1].speed == pytest.approx(300 / 3.6)

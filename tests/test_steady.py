@@ -1,4 +1,4 @@
-"""The Fourier-series steady state (wheelrail.interaction.steady) against independent evaluations."""
+"""The Fourier-series steady state (interaction.steady) against independent evaluations."""
 
 from __future__ import annotations
 
@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 import wheelrail as wr
-from wheelrail.interaction.contact import hertz_constant
 from wheelrail.excitation import Excitation
+from wheelrail.interaction.contact import hertz_constant
 from wheelrail.interaction.steady import solve_harmonics, steady_state
 from wheelrail.track.greens import band_limit
 from wheelrail.track.moving import moving_harmonics
