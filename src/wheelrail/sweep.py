@@ -14,8 +14,9 @@ or ``[cases.name]`` inline); they become a ``case`` coordinate.  Under ``[vary]`
 (table keys and list indices, as :meth:`~wheelrail.Scenario.to_dict` lays them out) with a list of
 numbers, strings or booleans.  Every combination is run (the outer product).
 
-Runs are grouped by the rail Green's function they need (track, speed, wheelset offsets and
-resolution, so in a plain speed study: by speed), and each group is one Dask task that runs its
+Runs are grouped by the rail Green's function they need, by the key its cached table is stored
+under (:func:`wheelrail.track.rail_table_key`: track, speed, wheelset offsets and resolution, so
+in a plain speed study: by speed), and each group is one Dask task that runs its
 combinations in turn on one worker. The first run of a group builds the rail and wheelset Green's
 functions; the rail's goes into the worker's on-disk cache, from which the group's other runs read
 it back, and the wheelset's stays in memory for them. A group per task, rather than a preparing

@@ -58,10 +58,10 @@ def wheelset_greens_functions(
     f_max = positive("f_max_hz", f_max_hz, "Hz")
     source = choice("source", source, SOURCES)
     parts = []
-    for load in LOADS:
-        table = ws.modal_parameters(speed=speed, load=load, f_max_hz=f_max)
+    for load in LOADS:  # the arguments are checked: the protocol's own methods take them
+        table = ws._modal_parameters(speed, load, f_max)
         if source == "model":
-            residual = ws.residual_compliance(speed=speed, load=load, f_max_hz=f_max)
+            residual = float(ws._residual(speed, load, f_max))
         elif len(table) == 0:
             # nothing to identify: the receptance is the rigid body's
             table, residual = NO_MODES, 0.0

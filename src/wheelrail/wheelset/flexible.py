@@ -308,7 +308,11 @@ class FlexibleWheelset(Wheelset):
 
     def rotation_speed(self, speed: float) -> float:
         """Spin ``Omega_y = c/R`` (rad/s) at train speed ``speed`` (m/s, >= 0)."""
-        return v.non_negative("speed", speed, "m/s") / self.radius
+        return self._spin(v.non_negative("speed", speed, "m/s"))
+
+    def _spin(self, speed: float) -> float:
+        """:meth:`rotation_speed` for a speed already checked."""
+        return float(speed) / self.radius
 
     # ------------------------------------------------------------ checks
     def _check_range(self, f_max_hz: float) -> None:
@@ -352,7 +356,10 @@ class FlexibleWheelset(Wheelset):
 
         The sets of the last :data:`POLE_SPEEDS_KEPT` speeds asked for are kept in memory.
         """
-        omega = self.rotation_speed(speed)
+        return self._pole_sets(self.rotation_speed(speed))
+
+    def _pole_sets(self, omega: float) -> list[PoleSet]:
+        """:meth:`pole_sets` at the spin ``omega`` (rad/s)."""
         key = float(omega)
         kept = self._poles
         if key in kept:
@@ -370,9 +377,9 @@ class FlexibleWheelset(Wheelset):
 
     def _resonances(self, speed: float, load: str | None, f_max_hz: float) -> list[tuple]:
         """Physical fixed-frame poles with ``0 < Re p <= 2*pi*f_max``: ``(order, p, residue)``."""
-        omega = self.rotation_speed(speed)
+        omega = self._spin(speed)
         out = []
-        for ps in self.pole_sets(speed):
+        for ps in self._pole_sets(omega):
             if omega == 0.0 and ps.order < 0:
                 continue  # at rest +-m are degenerate: count the pair once, residues doubled
             twice = 2.0 if omega == 0.0 and ps.order > 0 else 1.0
@@ -400,10 +407,10 @@ class FlexibleWheelset(Wheelset):
 
     def _receptance(self, freq_hz: np.ndarray, speed: float, load: str) -> np.ndarray:
         """Vertical receptance at the space-fixed contact point from the poles of every order."""
-        omega = self.rotation_speed(speed)
+        omega = self._spin(speed)
         self._check_range(float(np.max(np.abs(freq_hz))))
         rigid = self.reduced_order(1).rigid_factor(load)
-        Q = receptance_from_poles(self.pole_sets(speed), rigid, omega, freq_hz.ravel(), load)
+        Q = receptance_from_poles(self._pole_sets(omega), rigid, omega, freq_hz.ravel(), load)
         return Q.reshape(freq_hz.shape)
 
     def _modal_parameters(self, speed: float, load: str, f_max_hz: float) -> ModeTable:
@@ -449,9 +456,9 @@ class FlexibleWheelset(Wheelset):
             Sorted by ``f0_hz``.
         """
         self._check_range(f_max_hz)
-        rest = {ps.order: ps for ps in self.pole_sets(0.0) if ps.branch == 1}
-        spin = {ps.order: ps for ps in self.pole_sets(speed) if ps.branch == 1}
         omega = self.rotation_speed(speed)
+        rest = {ps.order: ps for ps in self._pole_sets(0.0) if ps.branch == 1}
+        spin = {ps.order: ps for ps in self._pole_sets(omega) if ps.branch == 1}
 
         def ordered(ps: PoleSet, shift: float) -> tuple[np.ndarray, np.ndarray]:
             keep = ps.physical()
