@@ -64,6 +64,12 @@ def test_the_system_holds_one_model_per_distinct_wheelset_and_the_time_grid():
                                [float(wr.hertz_compression(80e3, r)) for r in (0.43, 0.43, 0.46)])
     with pytest.raises(AttributeError):
         system.scenario = sc  # frozen
+    with pytest.raises(ValueError, match="read-only"):  # shared by every run made of it
+        system.drive.irregularity[0, 0] = 1.0
+    res = wr.simulate(system)
+    res.irregularity.values[0, 0] = 1.0  # a result owns its arrays
+    res.position.values[0, 0] = 1.0
+    assert system.drive.irregularity[0, 0] == 0.0 and system.position[0, 0] == 0.0
 
 
 def test_build_reports_every_stage_and_whether_its_table_was_computed_or_loaded(tmp_path,

@@ -102,11 +102,11 @@ def simulate(sc: Scenario | System, *, progress=None, leaf_steps: int = 64,
                f" {len(sc.wheelsets)} wheelset(s) over {sc.distance:g} m"):
         out = run_steps(channels, system.wheels, system.contact, system.drive, int(leaf_steps))
     weights = system.rail_weights
-    return results_dataset(
-        sc, solver="time-stepping", time=system.time, position=system.position,
+    return results_dataset(  # the dataset owns its arrays: the system's are shared, read-only
+        sc, solver="time-stepping", time=system.time.copy(), position=system.position.copy(),
         data={"contact_force": system.contact.static_load[:, None] + out.force,
               "rail_displacement": out.rail, "wheel_displacement": out.wheel,
-              "in_contact": out.in_contact, "irregularity": system.drive.irregularity},
+              "in_contact": out.in_contact, "irregularity": system.drive.irregularity.copy()},
         attrs={"rail_memory": weights.memory, "rail_memory_cut": int(weights.cut),
                "rail_channels_kept": kept.kept, "rail_channels_total": kept.total,
                "rail_dropped_bound": kept.dropped_bound,

@@ -150,9 +150,19 @@ class System:
         drive = Drive(static=static, irregularity=rough,
                       level=contact.compression + static[:, 0] - rough[:, 0],  # A.20
                       drift=static_rate - rough_rate)
+        for arrays in (wheels, contact, drive, (time, position, inst_rail),
+                       weights.by_offset.values()):
+            _freeze(arrays)
         return cls(scenario=sc, rail=gf, rail_weights=weights, wheelsets=wheelsets,
                    wheels=wheels, contact=contact, time=time, position=position, drive=drive,
                    rail_instantaneous=inst_rail)
+
+
+def _freeze(arrays) -> None:
+    """Make the arrays among ``arrays`` read-only: a system is shared by every run made of it."""
+    for item in arrays:
+        if isinstance(item, np.ndarray):
+            item.flags.writeable = False
 
 
 def time_grid(sc: Scenario) -> tuple[np.ndarray, np.ndarray]:
