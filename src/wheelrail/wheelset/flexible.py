@@ -22,6 +22,7 @@ is the approximation the paper also makes).
 from __future__ import annotations
 
 import math
+from collections import OrderedDict
 from dataclasses import asdict, dataclass, field, fields
 from functools import cached_property
 from typing import ClassVar
@@ -47,6 +48,9 @@ BUILD_BLAS_THREADS = 1
 
 #: bump when the cached model changes meaning
 _SCHEMA = 2
+#: speeds whose pole sets a wheelset keeps in memory (the least recently used is dropped first):
+#: a parameter study revisits a few speeds, and each set holds every order's poles and residues
+POLE_SPEEDS_KEPT = 8
 #: required elements per shortest wavelength (shear waves in the axle, bending waves in the web) at
 #: the highest requested frequency. Calibrated by the mesh convergence study (tests): with 24 the
 #: natural frequencies below 4 kHz are within 0.5 % of a mesh twice as fine (the re-entrant corners
@@ -271,6 +275,10 @@ class FlexibleWheelset(Wheelset):
         arrays = cached_arrays("wheelset-fe", self._inputs(), lambda: self._build().to_arrays())
         return BuiltModel.from_arrays(arrays, self.orders)
 
+    def prepare(self) -> None:
+        """Build the FE model now (mesh, matrices, reduction), or load it from the disk cache."""
+        self._model  # noqa: B018 -- the cached property builds it
+
     def _build(self) -> BuiltModel:
         mesh = mesh_wheelset(self.geometry, self.mesh_size)
         with threadpool_limits(limits=BUILD_BLAS_THREADS, user_api="blas"):
@@ -300,7 +308,11 @@ class FlexibleWheelset(Wheelset):
 
     def rotation_speed(self, speed: float) -> float:
         """Spin ``Omega_y = c/R`` (rad/s) at train speed ``speed`` (m/s, >= 0)."""
-        return v.non_negative("speed", speed, "m/s") / self.radius
+        return self._spin(v.non_negative("speed", speed, "m/s"))
+
+    def _spin(self, speed: float) -> float:
+        """:meth:`rotation_speed` for a speed already checked."""
+        return float(speed) / self.radius
 
     # ------------------------------------------------------------ checks
     def _check_range(self, f_max_hz: float) -> None:
@@ -335,28 +347,39 @@ class FlexibleWheelset(Wheelset):
 
     # ------------------------------------------------------------ poles
     @cached_property
-    def _poles(self) -> dict[float, list[PoleSet]]:
-        """The pole sets computed so far, keyed by the spin ``Omega_y`` (rad/s)."""
-        return {}
+    def _poles(self) -> OrderedDict[float, list[PoleSet]]:
+        """The pole sets of the last :data:`POLE_SPEEDS_KEPT` spins ``Omega_y`` (rad/s) used."""
+        return OrderedDict()
 
     def pole_sets(self, speed: float) -> list[PoleSet]:
-        """Poles and residues of every order and damping branch at train speed ``speed`` (m/s)."""
-        omega = self.rotation_speed(speed)
+        """Poles and residues of every order and damping branch at train speed ``speed`` (m/s).
+
+        The sets of the last :data:`POLE_SPEEDS_KEPT` speeds asked for are kept in memory.
+        """
+        return self._pole_sets(self.rotation_speed(speed))
+
+    def _pole_sets(self, omega: float) -> list[PoleSet]:
+        """:meth:`pole_sets` at the spin ``omega`` (rad/s)."""
         key = float(omega)
-        if key not in self._poles:
-            sets = []
-            for m in range(self.orders + 1):
-                sets += order_poles(
-                    self.reduced_order(m), m, omega, self.loss_factor, self.stress_stiffening
-                )
-            self._poles[key] = sets
-        return self._poles[key]
+        kept = self._poles
+        if key in kept:
+            kept.move_to_end(key)
+            return kept[key]
+        sets = []
+        for m in range(self.orders + 1):
+            sets += order_poles(
+                self.reduced_order(m), m, omega, self.loss_factor, self.stress_stiffening
+            )
+        kept[key] = sets
+        while len(kept) > POLE_SPEEDS_KEPT:
+            kept.popitem(last=False)  # the least recently used speed
+        return sets
 
     def _resonances(self, speed: float, load: str | None, f_max_hz: float) -> list[tuple]:
         """Physical fixed-frame poles with ``0 < Re p <= 2*pi*f_max``: ``(order, p, residue)``."""
-        omega = self.rotation_speed(speed)
+        omega = self._spin(speed)
         out = []
-        for ps in self.pole_sets(speed):
+        for ps in self._pole_sets(omega):
             if omega == 0.0 and ps.order < 0:
                 continue  # at rest +-m are degenerate: count the pair once, residues doubled
             twice = 2.0 if omega == 0.0 and ps.order > 0 else 1.0
@@ -384,10 +407,10 @@ class FlexibleWheelset(Wheelset):
 
     def _receptance(self, freq_hz: np.ndarray, speed: float, load: str) -> np.ndarray:
         """Vertical receptance at the space-fixed contact point from the poles of every order."""
-        omega = self.rotation_speed(speed)
+        omega = self._spin(speed)
         self._check_range(float(np.max(np.abs(freq_hz))))
         rigid = self.reduced_order(1).rigid_factor(load)
-        Q = receptance_from_poles(self.pole_sets(speed), rigid, omega, freq_hz.ravel(), load)
+        Q = receptance_from_poles(self._pole_sets(omega), rigid, omega, freq_hz.ravel(), load)
         return Q.reshape(freq_hz.shape)
 
     def _modal_parameters(self, speed: float, load: str, f_max_hz: float) -> ModeTable:
@@ -433,9 +456,9 @@ class FlexibleWheelset(Wheelset):
             Sorted by ``f0_hz``.
         """
         self._check_range(f_max_hz)
-        rest = {ps.order: ps for ps in self.pole_sets(0.0) if ps.branch == 1}
-        spin = {ps.order: ps for ps in self.pole_sets(speed) if ps.branch == 1}
         omega = self.rotation_speed(speed)
+        rest = {ps.order: ps for ps in self._pole_sets(0.0) if ps.branch == 1}
+        spin = {ps.order: ps for ps in self._pole_sets(omega) if ps.branch == 1}
 
         def ordered(ps: PoleSet, shift: float) -> tuple[np.ndarray, np.ndarray]:
             keep = ps.physical()
