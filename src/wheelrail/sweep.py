@@ -47,6 +47,7 @@ import xarray as xr
 
 from ._toml import table_fields
 from ._version import __version__
+from .data_files import DataFolder, read_text
 from .post.figures import pyplot
 from .scenario import Scenario
 from .track import rail_table_key
@@ -260,10 +261,11 @@ def _client(scheduler: str | None, n_workers: int):
 
 def _plan(path_or_spec) -> _Plan:
     if isinstance(path_or_spec, Mapping):
-        spec, where, folder = dict(path_or_spec), "sweep", Path.cwd()
+        # a sweep written in Python names its base files as the user pleases
+        spec, where, folder, confine = dict(path_or_spec), "sweep", Path.cwd(), False
     elif isinstance(path_or_spec, str | os.PathLike):
         path = Path(path_or_spec)
-        where, folder = f"sweep file {path}", path.parent
+        where, folder, confine = f"sweep file {path}", path.parent, True
         try:
             spec = tomllib.loads(path.read_text(encoding="utf-8"))
         except OSError as err:
@@ -280,12 +282,12 @@ def _plan(path_or_spec) -> _Plan:
         raise ValueError(f"{where}: give either 'base' (one scenario) or 'cases' (named ones)")
     if "base" in spec:
         cases = None
-        bases = {"": _base(spec["base"], f"{where}: base", folder)}
+        bases = {"": _base(spec["base"], f"{where}: base", folder, confine)}
     else:
         if not isinstance(spec["cases"], Mapping) or not spec["cases"]:
             raise ValueError(f"{where}: cases must be a table of named scenarios (name = "
                              f"\"file.toml\" or an inline table), got {spec['cases']!r}")
-        cases = bases = {str(name): _base(value, f"{where}: cases.{name}", folder)
+        cases = bases = {str(name): _base(value, f"{where}: cases.{name}", folder, confine)
                          for name, value in spec["cases"].items()}
     values = _values(spec["vary"], f"{where}: vary")
     n_wheelsets = {len(b["wheelsets"]) for b in bases.values()}
@@ -322,18 +324,19 @@ def _plan(path_or_spec) -> _Plan:
                  groups=list(groups.values()), n_wheelsets=n_wheelsets.pop())
 
 
-def _base(value, where: str, folder: Path) -> dict:
-    """Return a base scenario, from a path or an inline table, as plain data with every field."""
+def _base(value, where: str, folder: Path, confine: bool) -> dict:
+    """Return a base scenario, from a path or an inline table, as plain data with every field.
+
+    ``confine``: a sweep file names base files in its own folder and below only (as a scenario
+    file names its data files); a base file's own data files lie in its folder and below.
+    """
     if isinstance(value, str):
-        path = folder / value
+        path = DataFolder(folder).path(where, value) if confine else folder / value
+        text = read_text(path, "base scenario", heading=f"{where} = {value!r}: cannot read {path}")
         try:
-            text = path.read_text(encoding="utf-8")
-        except OSError as err:
-            raise ValueError(f"{where} = {value!r}: cannot read {path} "
-                             f"({err.strerror or err})") from err
-        try:
-            return Scenario.from_toml(text).to_dict()
-        except ValueError as err:
+            return Scenario.from_dict(tomllib.loads(text), data_files=DataFolder(path.parent)
+                                      ).to_dict()
+        except (ValueError, tomllib.TOMLDecodeError) as err:
             raise ValueError(f"{where} = {value!r}: {err}") from err
     if isinstance(value, Mapping):
         try:

@@ -15,8 +15,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .. import paper
-from ..contact import hertz_stiffness
 from ..interaction import simulate
+from ..interaction.contact import hertz_stiffness
 from ..post.characteristic import characteristic_frequencies
 from ..post.figures import FIGURE_OFFSETS, figures_from_greens
 from ..scenario import Scenario
