@@ -153,3 +153,70 @@ CORRUGATION_AMPLITUDE = 0.01e-3
 CORRUGATION_WAVELENGTHS = (50.5e-3, 51.6e-3)
 #: distance between the two wheelsets of a bogie, m (Section 4.3.2: at 0 and -2.5 m)
 BOGIE_WHEELBASE = 2.5
+
+
+# ---- the paper's stated results (what the report compares ours with) --------------------------
+# These are outputs of the paper's models, not inputs: nothing in the package computes with them.
+
+#: P2 frequency, where the wheel and rail receptances cross, Hz (Section 3.2, Fig. 4; again the
+#: P2 peak of the impact spectra, Sections 4.3, 4.4)
+P2_HZ = 68.0
+#: rail-on-pad resonance of the stationary mid-span receptance, Hz (Section 3.2, Fig. 4)
+RAIL_ON_PAD_HZ = 190.0
+#: pinned-pinned peak of the stationary receptance, Hz (Section 3.2, Fig. 4)
+PINNED_PINNED_HZ = 940.0
+#: the pinned-pinned peak split by the 400 km/h load, lower and upper, Hz (Section 3.3, Figs. 6b,
+#: 7b)
+PINNED_PINNED_SPLIT_HZ = (858.0, 1028.0)
+#: the second pinned-pinned peak split at 400 km/h, lower and upper, Hz (Section 3.3, Fig. 7b)
+SECOND_PINNED_PINNED_SPLIT_HZ = (2414.0, 2752.0)
+#: rail-on-pad peak of the moving Green's function's spectrum at 400 km/h, Hz (Section 3.3,
+#: Figs. 6b, 7b)
+RAIL_ON_PAD_MOVING_HZ = 180.0
+#: receptance of the linearised contact spring, m/N (Section 3.2)
+CONTACT_SPRING_RECEPTANCE = 6.58e-10
+#: sleeper-passing frequency c/L at 400 km/h, Hz (Section 3.2)
+SLEEPER_PASSING_HZ = 171.0
+#: sleeper-passing time L/c at 400 km/h, s (Section 3.1)
+SLEEPER_PASSING_TIME = 5.85e-3
+#: wheel rotation frequency at 400 km/h, Hz (Section 3.2)
+ROTATION_HZ = 41.0
+
+#: the spectral line of the parametric force that rotation changes most, 2c/L, Hz (Section 4.1,
+#: Fig. 10b)
+PARAMETRIC_ROTATION_LINE_HZ = 342.0
+#: the rotating resonance the paper puts beside that line, Hz (Section 4.1, Table 2)
+PARAMETRIC_ROTATING_RESONANCE_HZ = 340.0
+#: where in the bay the parametric force is largest and smallest, in bays from a sleeper
+#: (Section 4.1: "maximum above the sleepers and minimum at mid-span")
+PARAMETRIC_MAX_BAY = 0.0
+PARAMETRIC_MIN_BAY = 0.5
+
+#: the order-20 polygon's wavelength 2 pi R/20, m, and rms amplitude, dB re 1 um (Section 4.2.1)
+POLYGON_WAVELENGTH = 0.135
+POLYGON_RMS_DB = 32.6
+#: the polygon's excitation frequency at 400 km/h, Hz (Section 4.2.1, Fig. 11b)
+POLYGON_HZ = 823.0
+#: its sidebands f_P + n c/L, keyed by n, Hz (Section 4.2.1, Fig. 11b)
+POLYGON_SIDEBANDS_HZ = MappingProxyType({-1: 651.0, 1: 994.0, 2: 1166.0})
+#: its contact harmonics k f_P, keyed by k, Hz (Section 4.2.1; 2496 is the paper's misprint of
+#: 3 x 823 = 2469)
+POLYGON_HARMONICS_HZ = MappingProxyType({2: 1646.0, 3: 2496.0})
+#: the polygon's steady period, 27 bays = 130 wavelengths, m (Section 4.2.1)
+POLYGON_PERIOD = 17.55
+
+#: the corrugations' excitation frequencies c/lambda at 400 km/h, Hz, in the order of
+#: :data:`CORRUGATION_WAVELENGTHS` (Section 4.2.2)
+CORRUGATION_HZ = (2201.0, 2154.0)
+#: the 50.5 mm corrugation's steady period, 101 bays = 1300 wavelengths, m (Section 4.2.2)
+CORRUGATION_PERIOD = 65.65
+
+#: the sleeper-passing multiples "clearly seen" in the impact spectrum, Hz (Section 4.3,
+#: Fig. 16b)
+IMPACT_LINES_HZ = (171.0, 342.0, 513.0, 684.0, 854.0, 1196.0, 1368.0, 1537.0, 1710.0, 1880.0)
+#: the same for the two wheelsets' spectra, Hz (Section 4.4, Fig. 19)
+BOGIE_IMPACT_LINES_HZ = (171.0, 342.0, 513.0, 684.0, 854.0, 1196.0, 1368.0, 1537.0, 1710.0)
+#: the characteristic frequencies (dips of the smallest singular value of Eq. 12), Hz: one
+#: wheelset (Section 4.3, Fig. 17) and two wheelsets 2.5 m apart (Section 4.4, Fig. 20)
+CHARACTERISTIC_ONE_HZ = (68.0, 93.0, 147.0, 337.0, 367.0, 907.0)
+CHARACTERISTIC_TWO_HZ = (91.0, 141.0, 230.0, 349.0, 377.0, 907.0)

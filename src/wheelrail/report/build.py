@@ -40,12 +40,6 @@ from .table import Row, rows_from_pairs
 if TYPE_CHECKING:
     import xarray as xr
 
-#: the paper's characteristic frequencies, Hz (Figs. 17, 20)
-PAPER_DIPS_ONE = (68.0, 93.0, 147.0, 337.0, 367.0, 907.0)
-PAPER_DIPS_TWO = (91.0, 141.0, 230.0, 349.0, 377.0, 907.0)
-#: the sleeper-passing multiples the paper lists in the impact spectra (Section 4.3), Hz
-PAPER_IMPACT_LINES = (171.0, 342.0, 513.0, 684.0, 854.0, 1196.0, 1368.0, 1537.0, 1710.0, 1880.0)
-
 Progress = Callable[[str], None]
 
 
@@ -217,10 +211,10 @@ def _characteristic(track, ws, out: Path) -> tuple[list[tuple[str, str]], list[R
     wheel = rigid_receptance(wg.half_mass, freq) + wg.modes.receptance(freq)
     for file, title, label, positions, paper_dips in (
         ("fig17_characteristic_one.png", "Fig. 17: characteristic frequencies, one wheelset",
-         "one wheelset", [0.0], PAPER_DIPS_ONE),
+         "one wheelset", [0.0], paper.CHARACTERISTIC_ONE_HZ),
         ("fig20_characteristic_two.png",
          "Fig. 20: characteristic frequencies, wheelsets at 0 and -2.5 m", "two wheelsets",
-         [0.0, -2.5], PAPER_DIPS_TWO),
+         [0.0, -2.5], paper.CHARACTERISTIC_TWO_HZ),
     ):
         sv, dips = characteristic_frequencies(track, [ws] * len(positions), freq,
                                               speed=paper.SPEED, positions=positions,
@@ -243,31 +237,34 @@ def _track_rows(numbers: dict, ws: Wheelset) -> list[Row]:
     split = fig4["pinned_pinned_split_moving_hz"]
     spec6 = fig6["spectrum_features_hz"]
     second = fig7["spectrum_features_hz"]["second_pinned_pinned"]
+    fs = cases.sleeper_passing_hz()
     rows = [
-        Row("rail-on-pad resonance, stationary load", 190.0, fig4["rail_on_pad_peak_hz"][0],
-            "Hz", "Section 3.2, Fig. 4"),
-        Row("pinned-pinned peak, stationary load", 940.0, fig4["pinned_pinned_peak_hz"][0], "Hz",
-            "Section 3.2"),
-        Row("pinned-pinned split at 400 km/h, lower", 858.0, split[0], "Hz", "Section 3.3"),
-        Row("pinned-pinned split at 400 km/h, upper", 1028.0, split[-1], "Hz", "Section 3.3"),
-        Row("second pinned-pinned split, lower (Fig. 7b)", 2414.0, second[0], "Hz",
-            "Section 3.3"),
-        Row("second pinned-pinned split, upper (Fig. 7b)", 2752.0, second[-1], "Hz",
-            "Section 3.3"),
-        Row("rail-on-pad peak of the moving Green's function (Fig. 6b)", 180.0,
+        Row("rail-on-pad resonance, stationary load", paper.RAIL_ON_PAD_HZ,
+            fig4["rail_on_pad_peak_hz"][0], "Hz", "Section 3.2, Fig. 4"),
+        Row("pinned-pinned peak, stationary load", paper.PINNED_PINNED_HZ,
+            fig4["pinned_pinned_peak_hz"][0], "Hz", "Section 3.2"),
+        Row("pinned-pinned split at 400 km/h, lower", paper.PINNED_PINNED_SPLIT_HZ[0], split[0],
+            "Hz", "Section 3.3"),
+        Row("pinned-pinned split at 400 km/h, upper", paper.PINNED_PINNED_SPLIT_HZ[1], split[-1],
+            "Hz", "Section 3.3"),
+        Row("second pinned-pinned split, lower (Fig. 7b)", paper.SECOND_PINNED_PINNED_SPLIT_HZ[0],
+            second[0], "Hz", "Section 3.3"),
+        Row("second pinned-pinned split, upper (Fig. 7b)", paper.SECOND_PINNED_PINNED_SPLIT_HZ[1],
+            second[-1], "Hz", "Section 3.3"),
+        Row("rail-on-pad peak of the moving Green's function (Fig. 6b)",
+            paper.RAIL_ON_PAD_MOVING_HZ,
             spec6["rail_on_pad_peak"][0], "Hz", "Section 3.3"),
-        Row("linearised contact spring receptance", 6.58e-10,
+        Row("linearised contact spring receptance", paper.CONTACT_SPRING_RECEPTANCE,
             1.0 / hertz_stiffness(paper.HALF_AXLE_LOAD, ws.radius), "m/N", "Section 3.2"),
-        Row("sleeper-passing frequency c/L", 171.0, cases.sleeper_passing_hz(), "Hz",
-            "Section 3.2"),
-        Row("sleeper-passing time L/c", 5.85e-3, 1.0 / cases.sleeper_passing_hz(), "s",
+        Row("sleeper-passing frequency c/L", paper.SLEEPER_PASSING_HZ, fs, "Hz", "Section 3.2"),
+        Row("sleeper-passing time L/c", paper.SLEEPER_PASSING_TIME, 1.0 / fs, "s",
             "Section 3.1"),
-        Row("wheel rotation frequency at 400 km/h", 41.0,
+        Row("wheel rotation frequency at 400 km/h", paper.ROTATION_HZ,
             paper.SPEED / (2 * np.pi * ws.radius), "Hz", "Section 3.2"),
-        Row("wheelset mass", 1105.2, ws.mass, "kg", "Section 3.1"),
+        Row("wheelset mass", paper.WHEELSET_MASS, ws.mass, "kg", "Section 3.1"),
     ]
     if fig4.get("p2_crossing_hz") is not None:
-        rows.insert(0, Row("P2 frequency: wheel and rail receptances cross", 68.0,
+        rows.insert(0, Row("P2 frequency: wheel and rail receptances cross", paper.P2_HZ,
                            fig4["p2_crossing_hz"], "Hz", "Section 3.2, Fig. 4"))
     return rows
 
@@ -284,44 +281,46 @@ def _interaction_rows(runs, ws: Wheelset, quick: bool) -> list[Row]:
     rot, still = runs["parametric", True], runs["parametric", False]
     spec_rot = case_spectrum(rot, "parametric")
     spec_still = case_spectrum(still, "parametric")
-    rows.append(Row("parametric: first spectral line (c/L)", 171.0,
+    rows.append(Row("parametric: first spectral line (c/L)", paper.SLEEPER_PASSING_HZ,
                     peak_near(spec_rot, fs, 3.0)[0], "Hz", "Section 4.1"))
     if not quick:
         change = [abs(level_db(peak_near(spec_rot, n * fs, 3.0)[1]) -
                       level_db(peak_near(spec_still, n * fs, 3.0)[1])) for n in range(1, 9)]
-        rows.append(Row("parametric: line where rotation matters most (2c/L)", 342.0,
+        rows.append(Row("parametric: line where rotation matters most (2c/L)",
+                        paper.PARAMETRIC_ROTATION_LINE_HZ,
                         (1 + int(np.argmax(change))) * fs, "Hz",
                         f"level change there {max(change):.1f} dB"))
     if isinstance(ws, FlexibleWheelset):
-        rows.append(Row("parametric: rotating resonance near 2c/L (Table 2: 340 Hz)", 340.0,
+        rows.append(Row("parametric: rotating resonance near 2c/L (Table 2: 340 Hz)",
+                        paper.PARAMETRIC_ROTATING_RESONANCE_HZ,
                         _nearest([p.f_lower_hz for p in ws.resonance_pairs(paper.SPEED)],
-                                 340.0), "Hz", "Section 4.1"))
+                                 paper.PARAMETRIC_ROTATING_RESONANCE_HZ), "Hz", "Section 4.1"))
     top, bottom = extremes_in_bay(rot, (130, 150))
     rows.append(Row("parametric: position of the force maximum in the bay (0: above a sleeper)",
-                    0.0, top, "bay", "Section 4.1"))
+                    paper.PARAMETRIC_MAX_BAY, top, "bay", "Section 4.1"))
     rows.append(Row("parametric: position of the force minimum in the bay (0.5: mid-span)",
-                    0.5, bottom, "bay", "Section 4.1"))
+                    paper.PARAMETRIC_MIN_BAY, bottom, "bay", "Section 4.1"))
     # polygon (Section 4.2.1)
     poly = case_spectrum(runs["polygon", True], "polygon")
     linear = case_spectrum(runs["polygon, linear contact", True], "polygon")
     fp = cases.polygon_frequency_hz()
-    rows.append(Row("polygon: wavelength 2 pi R/20", 0.135,
+    rows.append(Row("polygon: wavelength 2 pi R/20", paper.POLYGON_WAVELENGTH,
                     2 * np.pi * ws.radius / paper.POLYGON_ORDER, "m", "Section 4.2.1"))
-    rows.append(Row("polygon: rms amplitude", 32.6,
+    rows.append(Row("polygon: rms amplitude", paper.POLYGON_RMS_DB,
                     20 * np.log10(paper.POLYGON_AMPLITUDE / np.sqrt(2) / 1e-6), "dB re 1 um",
                     "Section 4.2.1"))
-    rows.append(Row("polygon: excitation peak", 823.0, peak_near(poly, fp)[0], "Hz",
+    rows.append(Row("polygon: excitation peak", paper.POLYGON_HZ, peak_near(poly, fp)[0], "Hz",
                     "Section 4.2.1"))
-    for paper_f, n in ((651.0, -1), (994.0, 1), (1166.0, 2)):
+    for n, paper_f in paper.POLYGON_SIDEBANDS_HZ.items():
         rows.append(Row(f"polygon: sideband f_P {'+' if n > 0 else '-'} {abs(n)} c/L",
                         paper_f, peak_near(poly, fp + n * fs)[0], "Hz", "Section 4.2.1"))
-    for paper_f, k in ((1646.0, 2), (2496.0, 3)):
+    for k, paper_f in paper.POLYGON_HARMONICS_HZ.items():
         f_h, a_h = peak_near(poly, k * fp)
         a_lin = peak_near(linear, k * fp)[1]
         note = (f"Hertz {level_db(a_h):.0f} dB, linear contact {level_db(a_lin):.0f} dB re 1 N"
                 + ("; the paper's 2496 Hz is a misprint of 3 x 823 = 2469 Hz" if k == 3 else ""))
         rows.append(Row(f"polygon: contact harmonic {k} f_P", paper_f, f_h, "Hz", note))
-    rows.append(Row("polygon: steady period (27 bays = 130 wavelengths)", 17.55,
+    rows.append(Row("polygon: steady period (27 bays = 130 wavelengths)", paper.POLYGON_PERIOD,
                     27 * Track.paper().sleeper_spacing, "m", "Section 4.2.1"))
     if not quick:
         rows.append(Row("polygon: force fluctuation rotating / non-rotating", 1.0,
@@ -340,11 +339,11 @@ def _interaction_rows(runs, ws: Wheelset, quick: bool) -> list[Row]:
                             f"{expected} than of the non-rotating", "yes",
                             _yes(ratio < 1.0 if on_rotating else ratio > 1.0), "",
                             f"std ratio rotating/non-rotating {ratio:.3g}, sleepers 120-150"))
-    rows.append(Row("corrugation 50.5 mm: excitation frequency c/lambda", 2201.0,
+    rows.append(Row("corrugation 50.5 mm: excitation frequency c/lambda", paper.CORRUGATION_HZ[0],
                     paper.SPEED / paper.CORRUGATION_WAVELENGTHS[0], "Hz", "Section 4.2.2"))
-    rows.append(Row("corrugation 51.6 mm: excitation frequency c/lambda", 2154.0,
+    rows.append(Row("corrugation 51.6 mm: excitation frequency c/lambda", paper.CORRUGATION_HZ[1],
                     paper.SPEED / paper.CORRUGATION_WAVELENGTHS[1], "Hz", "Section 4.2.2"))
-    rows.append(Row("corrugation 50.5 mm: steady period (101 bays)", 65.65,
+    rows.append(Row("corrugation 50.5 mm: steady period (101 bays)", paper.CORRUGATION_PERIOD,
                     101 * Track.paper().sleeper_spacing, "m", "Section 4.2.2"))
     # indentation (Section 4.3)
     ind_rot, ind_still = runs["indentation", True], runs["indentation", False]
@@ -360,9 +359,9 @@ def _interaction_rows(runs, ws: Wheelset, quick: bool) -> list[Row]:
     if not quick:
         rows.append(Row("indentation: impact peak rotating / non-rotating", 1.0,
                         peak_rot / peak_still, "", "'negligible effect'"))
-    rows.append(Row("indentation: P2 peak in the force spectrum", 68.0,
-                    peak_near(spec_ind, 68.0, 15.0)[0], "Hz", "Section 4.3"))
-    for f in PAPER_IMPACT_LINES:
+    rows.append(Row("indentation: P2 peak in the force spectrum", paper.P2_HZ,
+                    peak_near(spec_ind, paper.P2_HZ, 15.0)[0], "Hz", "Section 4.3"))
+    for f in paper.IMPACT_LINES_HZ:
         rows.append(Row("indentation: sleeper-passing line", f,
                         peak_near(spec_ind, round(f / fs) * fs, 4.0)[0], "Hz", "Section 4.3"))
     # two wheelsets (Section 4.4)
@@ -375,8 +374,8 @@ def _interaction_rows(runs, ws: Wheelset, quick: bool) -> list[Row]:
                     _yes(rear > front), "",
                     f"rear {rear / 1e3:.2f} kN, front {front / 1e3:.2f} kN above steady"))
     spec_front = case_spectrum(two, "impact", 0)
-    rows.append(Row("two wheelsets: P2 peak, front wheelset", 68.0,
-                    peak_near(spec_front, 68.0, 15.0)[0], "Hz", "Section 4.4"))
+    rows.append(Row("two wheelsets: P2 peak, front wheelset", paper.P2_HZ,
+                    peak_near(spec_front, paper.P2_HZ, 15.0)[0], "Hz", "Section 4.4"))
     return rows
 
 
