@@ -103,3 +103,105 @@ def test_unwritable_folder_is_a_value_error(tmp_path):
     blocker.write_text("")
     with pytest.raises(ValueError, match="out"):
         build_paper_report(blocker / "report", quick=True)
+
+
+# ---- the verdicts: every row is judged by its criterion, and reproduced rows stay so ----------
+
+REPRODUCED_FILE = Path(__file__).parent / "data" / "report_reproduced.json"
+
+
+def independent_verdict(row: dict) -> str:
+    """Judge a row of comparison.json again, written apart from ``Check.judge``."""
+    check, paper = row["check"], row["paper"]
+    evidence = row["ours"] if row["evidence"] is None else row["evidence"]
+    rule = check["rule"]
+    if rule in ("input", "no number") or paper is None or evidence is None:
+        return "not comparable"
+    if rule == "same":
+        return "reproduced" if paper == evidence else "not reproduced"
+    if isinstance(evidence, str):
+        return "not reproduced"
+    ok = {"relative": lambda: abs(evidence / paper - 1) <= check["limit"]
+          or abs(evidence - paper) <= check["floor"],
+          "absolute": lambda: abs(evidence - paper) <= check["limit"],
+          "at least": lambda: evidence >= check["limit"],
+          "below": lambda: evidence < check["limit"]}[rule]()
+    return "reproduced" if ok else "not reproduced"
+
+
+def misjudged(rows: list[dict]) -> list[str]:
+    """The rows whose verdict their criterion does not support, or that count an input."""
+    bad = [r["quantity"] for r in rows if r["verdict"] != independent_verdict(r)]
+    bad += [r["quantity"] for r in rows if r["check"]["rule"] == "input"
+            and r["verdict"] != "not comparable"]
+    # a line the paper says is seen counts only as a peak
+    bad += [r["quantity"] for r in rows if r["paper"] in ("peak", "clearly seen", "observed")
+            and r["verdict"] == "reproduced" and not r["evidence"] >= 3.0]
+    return bad
+
+
+def test_no_row_claims_agreement_its_criterion_does_not_support(quick_report):
+    index, _ = quick_report
+    table = json.loads((index.parent / "comparison.json").read_text())
+    assert misjudged(table["rows"]) == []
+    counts = table["summary"]["Sections 3 and 4"]
+    assert counts["reproduced"] == sum(r["verdict"] == "reproduced" for r in table["rows"])
+    assert counts["restate inputs"] >= 10  # 27 x 0.65 m, c/L, ... are not agreement
+
+
+def test_the_verdict_check_catches_a_false_claim(quick_report):
+    """The check can fail: a row whose number is moved off, its verdict kept, is caught."""
+    index, _ = quick_report
+    rows = json.loads((index.parent / "comparison.json").read_text())["rows"]
+    row = next(r for r in rows if r["quantity"] == "pinned-pinned split at 400 km/h, lower")
+    assert row["verdict"] == "reproduced"
+    assert set(misjudged([{**row, "ours": 1.05 * row["paper"]}])) == {row["quantity"]}
+    line = next(r for r in rows if r["quantity"] == "indentation: sleeper-passing line 171 Hz")
+    assert line["verdict"] == "reproduced"
+    assert set(misjudged([{**line, "evidence": -4.0}])) == {line["quantity"]}
+    restated = next(r for r in rows if r["check"]["rule"] == "input")
+    assert set(misjudged([{**restated, "verdict": "reproduced"}])) == {restated["quantity"]}
+
+
+def test_rows_that_were_reproduced_stay_reproduced(quick_report):
+    index, _ = quick_report
+    rows = json.loads((index.parent / "comparison.json").read_text())["rows"]
+    verdict = {r["quantity"]: r["verdict"] for r in rows}
+    assert len(verdict) == len(rows), "row names must be unique"
+    expected = json.loads(REPRODUCED_FILE.read_text())["quick"]
+    lost = [q for q in expected if verdict.get(q) != "reproduced"]
+    assert lost == []
+
+
+def test_a_lost_row_is_noticed(quick_report):
+    """The regression check can fail: a row turned 'not reproduced' shows in the lost list."""
+    index, _ = quick_report
+    rows = json.loads((index.parent / "comparison.json").read_text())["rows"]
+    expected = set(json.loads(REPRODUCED_FILE.read_text())["quick"])
+    broken = [{**r, "verdict": "not reproduced"} if r["quantity"] == "P2 frequency: wheel and "
+              "rail receptances cross" else r for r in rows]
+    lost = [r["quantity"] for r in broken if r["quantity"] in expected
+            and r["verdict"] != "reproduced"]
+    assert lost == ["P2 frequency: wheel and rail receptances cross"]
+
+
+def test_check_rules():
+    from wheelrail.report.table import Check, restates, summary, within
+
+    assert within(0.02).judge(100.0, 101.9) == "reproduced"
+    assert within(0.02).judge(100.0, 102.1) == "not reproduced"
+    assert within(0.02, 2.0).judge(68.0, 66.0) == "reproduced"  # one 2 Hz bin
+    assert within(0.02, 2.0).judge(68.0, 65.9) == "not reproduced"
+    assert within(0.02).judge(907.0, "vanishes") == "not reproduced"
+    assert Check("at least", 3.0).judge("peak", 3.0) == "reproduced"
+    assert Check("at least", 3.0).judge("peak", -9.0) == "not reproduced"
+    assert Check("below", 3.0).judge("no peak", 2.9) == "reproduced"
+    assert restates("27 x 0.65 m").judge(17.55, 17.55) == "not comparable"
+    assert Check("same").judge("yes", "no") == "not reproduced"
+    with pytest.raises(ValueError, match="rule"):
+        Check("roughly")
+    with pytest.raises(ValueError, match="limit"):
+        Check("absolute")
+    rows = [Row("a", 1.0, 1.0), Row("b", 1.0, 2.0), Row("c", 1.0, 1.0, check=restates("x"))]
+    assert summary(rows) == {"Sections 3 and 4": {"reproduced": 1, "not reproduced": 1,
+                                                  "not comparable": 1, "restate inputs": 1}}

@@ -220,3 +220,12 @@ BOGIE_IMPACT_LINES_HZ = (171.0, 342.0, 513.0, 684.0, 854.0, 1196.0, 1368.0, 1537
 #: wheelset (Section 4.3, Fig. 17) and two wheelsets 2.5 m apart (Section 4.4, Fig. 20)
 CHARACTERISTIC_ONE_HZ = (68.0, 93.0, 147.0, 337.0, 367.0, 907.0)
 CHARACTERISTIC_TWO_HZ = (91.0, 141.0, 230.0, 349.0, 377.0, 907.0)
+#: how the paper reads Fig. 20 against Fig. 17 (Section 4.4): each one-wheelset dip and the
+#: two-wheelset dip it becomes, Hz; None: "the dip at 68 Hz now becomes a broad peak"
+CHARACTERISTIC_MOVES_HZ = MappingProxyType({68.0: None, 93.0: 91.0, 147.0: 141.0, 337.0: 349.0,
+                                            367.0: 377.0, 907.0: 907.0})
+#: "a new dip at 230 Hz" of two wheelsets, Hz (Section 4.4)
+CHARACTERISTIC_NEW_HZ = 230.0
+#: the characteristic frequencies at which the impact force shows no peak, Hz (Section 4.3:
+#: "except for 337 Hz")
+CHARACTERISTIC_NOT_IN_FORCE_HZ = (337.0,)

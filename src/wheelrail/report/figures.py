@@ -71,10 +71,12 @@ def _spectrum_panel(ax, spectra: list[tuple[xr.DataArray, dict]], f_max_hz: floa
 
 def force_and_spectrum(path: Path, title: str, runs: list[tuple[xr.Dataset, dict]],
                        spectra: list[xr.DataArray], sleepers: tuple[int, int],
-                       wheelset: int = 0, f_max_hz: float = 2000.0) -> None:
+                       wheelset: int = 0, f_max_hz: float = 2000.0,
+                       marked_hz: list[float] | None = None) -> None:
     """Figs. 10, 11, 14, 15, 16: (a) force against position over ``sleepers``, (b) spectra.
 
-    ``runs`` pairs each result with its line style; ``spectra`` are in the same order.
+    ``runs`` pairs each result with its line style; ``spectra`` are in the same order;
+    ``marked_hz`` are frequencies ticked (grey, labelled) on the spectrum.
     """
     plt = pyplot()
     fig, (a, b) = plt.subplots(2, 1, figsize=(8, 7.5))
@@ -83,6 +85,10 @@ def force_and_spectrum(path: Path, title: str, runs: list[tuple[xr.Dataset, dict
     _spectrum_panel(b, [(s, style) for s, (_, style) in zip(spectra, runs, strict=True)],
                     f_max_hz)
     b.set_title("(b) spectrum, " + b.get_title(), fontsize=10)
+    for f in marked_hz or ():
+        b.axvline(f, color="0.6", lw=0.6, ls="-.")
+        b.annotate(f"{f:.0f}", (f, 1.0), xycoords=("data", "axes fraction"),
+                   textcoords="offset points", xytext=(2, -10), fontsize=7, color="0.4")
     fig.suptitle(title)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
@@ -90,18 +96,18 @@ def force_and_spectrum(path: Path, title: str, runs: list[tuple[xr.Dataset, dict
 
 
 def force_panels(path: Path, title: str, panels: list[tuple[str, xr.Dataset, int, dict]],
-                 sleepers: tuple[int, int]) -> None:
+                 sleepers: tuple[int, int], *, own_travel: bool = True) -> None:
     """Draw Figs. 13, 18: one force-against-position panel per entry of ``panels``.
 
-    An entry is ``(subtitle, result, wheelset, style)``; the panels span ``sleepers`` (of each
-    wheelset's own travel).
+    An entry is ``(subtitle, result, wheelset, style)``; the panels span ``sleepers`` of each
+    wheelset's own travel (``own_travel``) or of the track, the same for every panel.
     """
     plt = pyplot()
     fig, axes = plt.subplots(len(panels), 1, figsize=(8, 3.4 * len(panels)))
     for ax, (subtitle, res, wheelset, style) in zip(np.atleast_1d(axes), panels, strict=True):
         start = float(res.position.isel(wheelset=wheelset, time=0))
         spacing = float(res.attrs["sleeper_spacing"])
-        shift = round(start / spacing)
+        shift = round(start / spacing) if own_travel else 0
         _force_panel(ax, [(res, style)], wheelset, (sleepers[0] + shift, sleepers[1] + shift))
         ax.set_title(subtitle, fontsize=10)
     fig.suptitle(title)
@@ -126,11 +132,13 @@ def spectrum_panels(path: Path, title: str, panels: list[tuple[str, xr.DataArray
 
 def characteristic_figure(path: Path, title: str, freq_hz: np.ndarray, sv: np.ndarray,
                           dips_hz: list[float], rail: np.ndarray, wheel: np.ndarray,
-                          paper_dips_hz: list[float]) -> None:
+                          paper_dips_hz: list[float],
+                          labelled_hz: list[float] | None = None) -> None:
     """Draw Figs. 17, 20: the smallest singular value of Eq. (12) and the receptances.
 
-    The receptances are the rail's stationary one and the rotating wheel's; our dips are marked
-    and the paper's shown as grey ticks.
+    The receptances are the rail's stationary one and the rotating wheel's; our dips are marked,
+    those of ``labelled_hz`` (the ones the table uses; default all) with their frequency, and
+    the paper's shown as grey lines.
     """
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 5))
@@ -140,13 +148,14 @@ def characteristic_figure(path: Path, title: str, freq_hz: np.ndarray, sv: np.nd
               label="wheelset receptance, rotating at 400 km/h")
     at = np.interp(dips_hz, freq_hz, sv)
     ax.plot(dips_hz, at, "kv", ms=5, label="dips (wheelrail)")
-    labelled = -np.inf
-    for d, v in zip(dips_hz, at, strict=True):
-        if d > 1.06 * labelled:  # closer labels would overlap on the log axis
-            ax.annotate(f"{d:.0f}", (d, v), textcoords="offset points", xytext=(0, -12),
-                        ha="center", fontsize=7)
-            labelled = d
-    ticks = [t for t in (20, 50, 100, 200, 500, 1000) if freq_hz[0] <= t <= freq_hz[-1]]
+    chosen = dips_hz if labelled_hz is None else labelled_hz
+    for i, d in enumerate(chosen):
+        # alternate above and below the curve so that neighbouring labels do not overlap
+        ax.annotate(f"{d:g}", (d, float(np.interp(d, freq_hz, sv))), textcoords="offset points",
+                    xytext=(0, -12 if i % 2 == 0 else 8), ha="center", fontsize=7,
+                    color="k" if labelled_hz is None else "tab:red")
+    ticks = [t for t in (20, 50, 100, 200, 500, 1000, 2000, 4000)
+             if freq_hz[0] <= t <= freq_hz[-1]]
     ax.set_xticks(ticks, [str(t) for t in ticks])
     ax.minorticks_off()
     for d in paper_dips_hz:

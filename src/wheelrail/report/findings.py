@@ -6,6 +6,8 @@ fluctuation ratios, contact loss and the secondary impacts of a bogie.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import xarray as xr
 
@@ -66,6 +68,68 @@ def line_contrast_db(spec: xr.DataArray, f_hz: float, half_width: float = 2.0,
     sides = float(level.interp(freq_hz=[f_hz - side_hz, f_hz + side_hz]).mean())
     deviation = near - sides
     return float(deviation[np.argmax(np.abs(deviation))])
+
+
+#: least prominence (dB above or below the local floor) of a spectral line that is "seen"
+CLEAR_DB = 3.0
+
+
+@dataclass(frozen=True)
+class LineFeature:
+    """What the spectrum does at a frequency the paper names.
+
+    Attributes
+    ----------
+    freq_hz : float
+        Where the feature is (the most prominent local maximum or minimum near the frequency
+        asked for), Hz.
+    prominence_db : float
+        Its topographic prominence within the local window, dB: positive for a peak (how far it
+        stands above the higher of the lowest levels either side), negative for a notch.
+    kind : str
+        ``"peak"`` or ``"notch"`` when ``|prominence_db| >= CLEAR_DB``, else ``"no clear line"``.
+    """
+
+    freq_hz: float
+    prominence_db: float
+    kind: str
+
+    def describe(self) -> str:
+        """Say it in words: ``"peak +5.2 dB at 170 Hz"``."""
+        return f"{self.kind} {self.prominence_db:+.1f} dB at {self.freq_hz:.0f} Hz"
+
+
+def line_feature(spec: xr.DataArray, f_hz: float, half_width: float = 4.0,
+                 side_hz: float = 8.0, *, peaks_only: bool = False) -> LineFeature:
+    """Find the spectrum's feature at ``f_hz``: a peak, a notch or neither.
+
+    The candidates are the local maxima and minima of the level (dB) within ``half_width`` Hz of
+    ``f_hz``; each one's prominence is measured against the spectrum within ``side_hz`` Hz of it
+    (the local floor).  The most prominent candidate is returned; a flat spectrum gives a
+    prominence of 0.
+    """
+    from scipy.signal import peak_prominences  # on first use: scipy.signal is slow to import
+
+    freq = spec.freq_hz.values
+    level = 20.0 * np.log10(np.maximum(spec.values, 1e-12))
+    near = np.flatnonzero(np.abs(freq - f_hz) <= half_width)
+    if near.size == 0:
+        raise ValueError(f"no spectral bin within {half_width} Hz of {f_hz} Hz")
+    step = float(np.median(np.diff(freq)))
+    wlen = 2 * round(side_hz / step) + 1
+    best = (float(freq[near[0]]), 0.0)
+    for sign in (1.0,) if peaks_only else (1.0, -1.0):
+        inner = near[(near > 0) & (near < len(level) - 1)]
+        extrema = inner[(sign * level[inner] > sign * level[inner - 1])
+                        & (sign * level[inner] > sign * level[inner + 1])]
+        if extrema.size:
+            prom = peak_prominences(sign * level, extrema, wlen=wlen)[0]
+            i = int(np.argmax(prom))
+            if prom[i] > abs(best[1]):
+                best = (float(freq[extrema[i]]), float(sign * prom[i]))
+    f, prom = best
+    kind = "no clear line" if abs(prom) < CLEAR_DB else ("peak" if prom > 0 else "notch")
+    return LineFeature(f, prom, kind)
 
 
 def level_db(amplitude: float) -> float:
