@@ -16,6 +16,7 @@ import numpy as np
 
 from .. import paper
 from ..interaction import simulate
+from ..interaction.contact import hertz_stiffness
 from ..post.figures import FIGURE_OFFSETS, figures_from_greens
 from ..scenario import Scenario
 from ..track.api import rail_greens_function, track_receptance
