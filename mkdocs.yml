@@ -28,4 +28,5 @@ nav:
   - Command line: cli.md
   - Scenario files: scenarios.md
   - Validation: validation.md
+  - Architecture: architecture.md
   - API reference: api.md

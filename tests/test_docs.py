@@ -20,7 +20,8 @@ def test_docs_build_strictly(tmp_path):
         cwd=ROOT, capture_output=True, text=True, env=env, timeout=600,
     )
     assert run.returncode == 0, run.stderr[-3000:]
-    for page in ("index", "concepts", "model", "validation", "api", "cli", "scenarios"):
+    for page in ("index", "concepts", "model", "validation", "api", "cli", "scenarios",
+                 "architecture"):
         assert (tmp_path / "site" / ("index.html" if page == "index" else f"{page}/index.html")
                 ).exists()
 

@@ -1,11 +1,11 @@
 """The prepared system: everything a run of one scenario needs, built once, before any solver.
 
 :meth:`System.build` turns a :class:`~wheelrail.Scenario` into the tables the time stepping
-(:func:`~wheelrail.simulate`, MODEL 3) reads: the rail's moving Green's function ``G^R`` (Eq. 7)
-and its discrete convolution weights, every wheelset's modes and exact recursion (Eq. 8), the
-contact law (Eqs. 9, 10), the irregularities sampled along the run, the time grid and the terms
-that depend on where each load is (the static rail deflection and the instantaneous rail
-weight).  Building reports each stage through ``progress`` (:mod:`.progress`); the steady-state
+(:func:`~wheelrail.simulate`, the paper's Appendix) reads: the rail's moving Green's function
+``G^R`` (Eq. 7) and its discrete convolution weights, every wheelset's modes and exact recursion
+(Eq. 8), the contact law (Eqs. 9, 10), the irregularities sampled along the run, the time grid and
+the terms that depend on where each load is (the static rail deflection and the instantaneous rail
+weight). Building reports each stage through ``progress`` (:mod:`.progress`); the steady-state
 solver (:func:`~wheelrail.steady_state`) takes the wheelsets and the contact law from a built
 system, or builds the same pieces itself with :func:`wheelset_models`.
 """
