@@ -42,7 +42,7 @@ import json, math, time
 import numpy as np
 t_all = time.perf_counter(); c_all = time.process_time()
 import wheelrail as wr
-from wheelrail.track import beam, lattice, moving
+from wheelrail.track import beam, lattice, moving, support
 track = wr.Track.paper()
 EI, kGA, rhoA, rhoI = beam.beam_constants(track.rail)
 out = {}
@@ -54,8 +54,8 @@ timed("beam.waves", lambda: beam.waves(100.0, EI, kGA, rhoA, rhoI))
 timed("lattice.reduced_lattice_triple",
       lambda: lattice.reduced_lattice_triple(0.1, 1.0, 100.0, 0.65, EI, kGA, rhoA, rhoI))
 js = np.arange(-2, 3).astype(float) * 2 * math.pi / 0.65
-params = np.concatenate([[EI, kGA, rhoA, rhoI, 0.65, 10.0, 1e-9, 9.0],
-                         wr.Track.ballasted().support_constants()])
+params = support.kernel_parameters((EI, kGA, rhoA, rhoI), 0.65, 10.0, 1e-9, 9.0, 0.0,
+                                   wr.Track.ballasted().support_constants())
 re, im = np.zeros((15, 5)), np.zeros((15, 5))
 e = track.pad.offsets.astype(float)
 cs, sn = np.cos(js * e[0]), np.sin(js * e[0])

@@ -14,7 +14,8 @@ import pytest
 
 import wheelrail as wr
 from wheelrail.track.moving import moving_receptance
-from wheelrail.track.params import PadTable, support_stiffness_of
+from wheelrail.track.params import PadTable
+from wheelrail.track.support import support_stiffness_of
 
 C400 = 400 / 3.6
 F = np.array([10.0, 60.0, 85.0, 150.0, 400.0, 560.0, 1000.0, 2500.0])

@@ -21,6 +21,10 @@ are read, through their plain attributes.  The model is
   apart, pitches (inertia ``m_s*d^2/4`` on a ballast bed of rotational stiffness ``d^2/4`` times
   that), each spring tied to the sleeper's point below it.  The series support of pad and
   ballast is not written anywhere: the solve does it;
+* a rail with a hysteretic loss factor ``eta_r`` (``Rail.loss_factor``) as the complex moduli
+  ``E (1 + i*eta_r*sgn omega)`` and ``G (1 + i*eta_r*sgn omega)``: the element stiffness matrices
+  (which are linear in ``E`` and ``G`` for the ratio ``EI/kGA`` they are built with) times that
+  factor, and the end's beam with the same moduli;
 * absorbing ends: beyond ``bays`` undamped bays on each side of the points of interest, a graded
   absorbing layer of ``absorbing_bays`` bays in which the rail acquires a loss factor
   ``eta(x) = eta_max*(d/D)^2`` (``d`` the depth into a layer of thickness ``D``), applied as
@@ -192,6 +196,7 @@ class FiniteTrack:
         self.kGA = rail.shear_coefficient * rail.shear * rail.area
         self.rhoA = rail.density * rail.area
         self.rhoI = rail.density * rail.inertia
+        self.eta_r = float(getattr(rail, "loss_factor", 0.0))
         self.kp = float(pad.stiffness)
         self.cp = float(pad.damping)
         self.eta_p = float(getattr(pad, "loss_factor", 0.0))
@@ -364,13 +369,14 @@ class FiniteTrack:
     def _periodic_end(self, omega, side):
         """Exact dynamic stiffness of the semi-infinite periodic FE track beyond an end.
 
-        The end bay (undamped rail, same mesh and pad as every bay) is condensed to its end DOFs;
+        The end bay (the rail without the absorbing layer's loss, same mesh and pad as every bay) is condensed to its end DOFs;
         its transfer matrix ``[u; q]_(n+1) = T [u; q]_n`` (``q`` the force the left part exerts on
         the right part) is diagonalised, and the Bloch waves that decay away from the model
         (``|mu| < 1`` to the right, ``|mu| > 1`` to the left) give ``q = Q U^-1 u`` at the end.
         """
         Kb, Mb, Sb = self._bays[side]
-        D = Kb - omega**2 * Mb + np.diag(self.support(omega) * Sb)
+        rail = 1.0 + 1j * self.eta_r * np.sign(omega)
+        D = Kb * rail - omega**2 * Mb + np.diag(self.support(omega) * Sb)
         m = D.shape[0]
         b = np.array([0, 1, m - 2, m - 1])
         i = np.arange(2, m - 2)
@@ -397,9 +403,10 @@ class FiniteTrack:
 
     def matrix(self, omega):
         """The assembled dynamic stiffness matrix at angular frequency ``omega`` (CSC)."""
-        data = self._K - omega**2 * self._M + self.support(omega) * self._S
+        rail = 1.0 + 1j * self.eta_r * np.sign(omega)  # the rail's complex moduli
+        data = self._K * rail - omega**2 * self._M + self.support(omega) * self._S
         if self.end == "semi-infinite":
-            f = 1.0 + 1j * self.eta_max
+            f = (1.0 + 1j * self.eta_max) * rail
             b = 1.0 - 1j * self.eta_max
             kf = self.smeared_support(omega)
             Ke = end_stiffness(omega, self.EI * f, self.kGA * f, self.rhoA * b, self.rhoI * b, kf)

@@ -10,10 +10,17 @@ At fixed ``omega`` the inverse transform in ``beta`` is a sum of two waves,
 ``g(x, omega) = sum_r C_r exp(-i*k_r*|x|)``, with the roots ``k_r = sqrt(lambda_r)`` chosen to
 radiate (``sign(omega)*sqrt(lambda)`` for ``lambda > 0``) or decay (``-i*sqrt(-lambda)``) away
 from the load; that is the causal limit of an infinitesimally damped beam.
+
+A rail with a hysteretic loss factor ``eta_r`` (:attr:`Rail.loss_factor`) has the moduli
+``E (1 + i eta_r sgn omega)`` and ``G (1 + i eta_r sgn omega)``: ``EI`` and ``kGA`` take the same
+complex factor, the roots ``lambda_r`` are complex, and each ``k_r`` is the square root with
+``Im k_r < 0`` (the wave that decays away from the load; :func:`lossy_waves`), which tends to the
+choice above as ``eta_r -> 0``.
 """
 
 from __future__ import annotations
 
+import cmath
 import math
 
 import numba
@@ -43,6 +50,9 @@ def free_beam_receptance(rail: Rail, beta, omega) -> np.ndarray:
     EI, kGA, rhoA, rhoI = beam_constants(rail)
     b2 = np.asarray(beta) ** 2
     w2 = np.asarray(omega) ** 2
+    if rail.loss_factor != 0.0:
+        factor = rail.modulus_factor(omega)
+        EI, kGA = EI * factor, kGA * factor
     shear_part = EI * b2 + kGA - rhoI * w2
     det = (kGA * b2 - rhoA * w2) * shear_part - kGA**2 * b2
     return shear_part / det
@@ -81,11 +91,42 @@ def waves(w, EI, kGA, rhoA, rhoI):
 
 
 @numba.njit(cache=True)
-def _waves_array(omega, EI, kGA, rhoA, rhoI):
+def lossy_waves(w, EI, kGA, rhoA, rhoI, eta):
+    """:func:`waves` of a rail with the loss factor ``eta > 0`` on both moduli, at ``w != 0``.
+
+    The same partial fractions with ``EI``, ``kGA`` times ``1 + i eta sgn w``; each root
+    ``k_r = +-sqrt(lambda_r)`` is the one with ``Im k_r < 0`` (a wave decaying away from the
+    load), which keeps the sign :func:`waves` gives a travelling wave as ``eta -> 0``.
+    """
+    factor = complex(1.0, eta if w > 0 else -eta)
+    EIc = EI * factor
+    kGAc = kGA * factor
+    w2 = w * w
+    b = w2 * (rhoI / EIc + rhoA / kGAc)
+    disc = cmath.sqrt(w2 * w2 * (rhoI / EIc - rhoA / kGAc) ** 2 + 4.0 * rhoA * w2 / EIc)
+    lam1 = 0.5 * (b + disc)
+    lam2 = (b * b - disc * disc) / (4.0 * lam1)
+    k1 = cmath.sqrt(lam1)
+    k2 = cmath.sqrt(lam2)
+    if k1.imag > 0.0:
+        k1 = -k1
+    if k2.imag > 0.0:
+        k2 = -k2
+    c1 = (EIc * lam1 + kGAc - rhoI * w2) / (EIc * kGAc * (lam1 - lam2)) / (2j * k1)
+    c2 = (EIc * lam2 + kGAc - rhoI * w2) / (EIc * kGAc * (lam2 - lam1)) / (2j * k2)
+    return k1, c1, k2, c2
+
+
+@numba.njit(cache=True)
+def _waves_array(omega, EI, kGA, rhoA, rhoI, eta):
     k = np.empty(omega.shape + (2,), dtype=np.complex128)
     amp = np.empty(omega.shape + (2,), dtype=np.complex128)
     for i in range(omega.size):
-        k[i, 0], amp[i, 0], k[i, 1], amp[i, 1] = waves(omega[i], EI, kGA, rhoA, rhoI)
+        if eta == 0.0:
+            k[i, 0], amp[i, 0], k[i, 1], amp[i, 1] = waves(omega[i], EI, kGA, rhoA, rhoI)
+        else:
+            k[i, 0], amp[i, 0], k[i, 1], amp[i, 1] = lossy_waves(omega[i], EI, kGA, rhoA, rhoI,
+                                                                 eta)
     return k, amp
 
 
@@ -94,7 +135,7 @@ def wave_amplitudes(rail: Rail, omega) -> tuple[np.ndarray, np.ndarray]:
     omega = np.asarray(omega, dtype=float)
     if np.any(omega == 0.0):
         raise ValueError("the free beam has no decaying static solution: omega must be non-zero")
-    k, amp = _waves_array(omega.ravel(), *beam_constants(rail))
+    k, amp = _waves_array(omega.ravel(), *beam_constants(rail), rail.loss_factor)
     return k.reshape(omega.shape + (2,)), amp.reshape(omega.shape + (2,))
 
 

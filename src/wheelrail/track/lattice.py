@@ -29,7 +29,7 @@ import math
 import numba
 import numpy as np
 
-from .beam import beam_constants, receptance_scalar, waves
+from .beam import beam_constants, lossy_waves, receptance_scalar, waves
 from .params import Rail
 
 SMALL_OMEGA = 0.01  # rad/s
@@ -106,6 +106,22 @@ def reduced_lattice_triple(d, beta, w, L, EI, kGA, rhoA, rhoI):
     These are the entries a spring pair at ``-+d/2`` needs.
     """
     k1, c1, k2, c2 = waves(regular_omega(w), EI, kGA, rhoA, rhoI)
+    return _triple_of_waves(d, beta, L, k1, c1, k2, c2)
+
+
+@numba.njit(cache=True)
+def lossy_lattice_triple(d, beta, w, L, EI, kGA, rhoA, rhoI, eta):
+    """Return :func:`reduced_lattice_triple` of a rail with the loss factor ``eta > 0``.
+
+    Its waves are :func:`~wheelrail.track.beam.lossy_waves`.
+    """
+    k1, c1, k2, c2 = lossy_waves(regular_omega(w), EI, kGA, rhoA, rhoI, eta)
+    return _triple_of_waves(d, beta, L, k1, c1, k2, c2)
+
+
+@numba.njit(cache=True, inline="always")
+def _triple_of_waves(d, beta, L, k1, c1, k2, c2):
+    """Return :func:`reduced_lattice_triple`'s sums from the free rail's two waves at ``w``."""
     eps = d / L
     # Divisions and exponentials are the costly operations here: each phase is formed once with
     # its inverse (a conjugate, or a real reciprocal for a decaying wave) and then multiplied.
@@ -166,6 +182,9 @@ def lattice_sum(rail: Rail, spacing: float, e, beta, omega) -> np.ndarray:
     -------
     complex ndarray, m/N
     """
+    if rail.loss_factor != 0.0:
+        raise ValueError("lattice_sum is written for the undamped rail (Rail.loss_factor = 0); "
+                         f"got Rail.loss_factor = {rail.loss_factor}")
     e, beta, omega = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (e, beta, omega)))
     out = _lattice_array(e.ravel(), beta.ravel(), omega.ravel(), spacing, *beam_constants(rail))
     return out.reshape(e.shape)

@@ -41,9 +41,26 @@ import numpy as np
 
 from .._validate import finite_array, non_negative, positive
 from .beam import beam_constants, receptance_scalar
-from .lattice import reciprocal, reduced_lattice_triple, regular_omega
-from .params import Track, pitch_stiffness_of, support_stiffness_of
+from .lattice import lossy_lattice_triple, reciprocal, reduced_lattice_triple, regular_omega
+from .params import Track
 from .stationary import check_track_scales
+from .support import (
+    HEAVE_MASS,
+    KERNEL_EI,
+    KERNEL_KGA,
+    KERNEL_RAIL_LOSS,
+    KERNEL_RHOA,
+    KERNEL_RHOI,
+    KERNEL_SPACING,
+    KERNEL_SPEED,
+    KERNEL_SUPPORT,
+    KERNEL_TAIL,
+    KERNEL_TAIL_WIDTH,
+    PITCH_MASS,
+    kernel_parameters,
+    pitch_stiffness_of,
+    support_stiffness_of,
+)
 
 
 @dataclass(frozen=True)
@@ -216,7 +233,8 @@ def _harmonics_kernel(track, speed, omega, offsets, js, quad):
     q = np.empty((len(omega), len(js), len(offsets)), dtype=np.complex128)
     evaluations = np.zeros(len(omega), dtype=np.int64)
     converged = np.zeros(len(omega), dtype=np.bool_)
-    params = np.array([EI, kGA, rhoA, rhoI, L, speed, tail, b_reg, *track.support_constants()])
+    params = kernel_parameters((EI, kGA, rhoA, rhoI), L, speed, tail, b_reg,
+                               track.rail.loss_factor, track.support_constants())
     # Offsets as distinct distances |x'| and signed indices into them (see _panel).
     distances, index = np.unique(np.abs(offsets), return_inverse=True)
     sides = np.where(offsets < 0, -1, 1) * (index.astype(np.int64) + 1)
@@ -297,12 +315,14 @@ def _integrand(Om, kap, shift, e, params, cos_e, sin_e, j0, re, im):
     ``(y'_0 + y'_1)*cos + i*(y'_0 - y'_1)*sin`` of the first spring's phase (``cos_e``, ``sin_e``);
     ``shift[j] = 2*pi*j/L``.  The harmonic loop is in real arithmetic so that it vectorises.
     """
-    EI, kGA, rhoA, rhoI, L, c = params[:6]
+    EI, kGA = params[KERNEL_EI], params[KERNEL_KGA]
+    rhoA, rhoI = params[KERNEL_RHOA], params[KERNEL_RHOI]
+    L, c = params[KERNEL_SPACING], params[KERNEL_SPEED]
     P = len(e)
     # Every factor at the same (regularised) frequency.
     w = regular_omega(Om - kap * c)
     w2 = w * w
-    s = support_stiffness_of(w, params[8:])
+    s = support_stiffness_of(w, params[KERNEL_SUPPORT:])
     # A'_qp = S'(e_q - e_p): for the pair at -+d/2, S'(0) on the diagonal, S'(-d), S'(d) off it.
     d = e[1] - e[0] if P == 2 else 0.0
     s0, sd, sm = reduced_lattice_triple(d, kap, w, L, EI, kGA, rhoA, rhoI)
@@ -330,11 +350,13 @@ def _pitching_integrand(Om, kap, shift, e, params, cos_e, sin_e, j0, re, im):
     (:func:`_harmonic_terms`, shared with :func:`_integrand`).  A function of its own rather
     than a branch there, so that a track without its own pitch inertia pays nothing for it.
     """
-    EI, kGA, rhoA, rhoI, L, c = params[:6]
+    EI, kGA = params[KERNEL_EI], params[KERNEL_KGA]
+    rhoA, rhoI = params[KERNEL_RHOA], params[KERNEL_RHOI]
+    L, c = params[KERNEL_SPACING], params[KERNEL_SPEED]
     w = regular_omega(Om - kap * c)
     w2 = w * w
-    s_h = support_stiffness_of(w, params[8:])
-    s_r = pitch_stiffness_of(w, params[8:])
+    s_h = support_stiffness_of(w, params[KERNEL_SUPPORT:])
+    s_r = pitch_stiffness_of(w, params[KERNEL_SUPPORT:])
     s0, sd, sm = reduced_lattice_triple(e[1] - e[0], kap, w, L, EI, kGA, rhoA, rhoI)
     a = 0.5 * (s_h + s_r)
     b = 0.5 * (s_h - s_r)
@@ -358,7 +380,8 @@ def _harmonic_terms(kap, w2, z0, z1, shift, params, cos_e, sin_e, j0, re, im):
     ``D = 1/H(kappa) + X/L``, the free term minus ``T_0`` is ``1/D`` and
     ``T_j = H(beta) (u_j . z)/(L D)``, in the real arithmetic of :func:`_integrand`.
     """
-    EI, kGA, rhoA, rhoI, L, c, tail, b_reg = params[:8]
+    # (the head of the parameters as one block: support.py lays it out in this order)
+    EI, kGA, rhoA, rhoI, L, _, tail, b_reg, _ = params[KERNEL_EI:KERNEL_SUPPORT]
     shear_part = EI * kap * kap + kGA - rhoI * w2
     inv_hk = ((kGA * kap * kap - rhoA * w2) * shear_part - kGA * kGA * kap * kap) / shear_part
     inv_d = reciprocal(inv_hk + (z0 + z1) / L)
@@ -371,6 +394,62 @@ def _harmonic_terms(kap, w2, z0, z1, shift, params, cos_e, sin_e, j0, re, im):
         hb = receptance_scalar(beta * beta, w2, EI, kGA, rhoA, rhoI)
         re[jj] = hb * (er * cos_e[jj] + o_r * sin_e[jj])
         im[jj] = hb * (ei * cos_e[jj] + oi * sin_e[jj])
+    free = inv_d - tail / (kap * kap + b_reg * b_reg)
+    re[j0] = free.real
+    im[j0] = free.imag
+
+
+@numba.njit(cache=True, nogil=True)
+def _lossy_integrand(Om, kap, shift, e, params, cos_e, sin_e, j0, re, im):
+    """:func:`_integrand` for a rail with a loss factor, any support (point, pair, pitching).
+
+    Both moduli carry ``1 + i eta_r sgn w`` at the fixed-frame frequency ``w`` (one per
+    ``kappa``, shared by every harmonic), so ``H`` is complex and the terms of
+    :func:`_harmonic_terms` are formed in complex arithmetic; the support is the matrix
+    ``S = [[a, b], [b, a]]`` of :func:`_pitching_integrand` (``b = 0`` without a pitch of its
+    own, where it is :func:`_integrand`'s scalar support), or the scalar ``s`` of a point pad.
+    """
+    EI, kGA = params[KERNEL_EI], params[KERNEL_KGA]
+    rhoA, rhoI = params[KERNEL_RHOA], params[KERNEL_RHOI]
+    L, c = params[KERNEL_SPACING], params[KERNEL_SPEED]
+    tail, b_reg = params[KERNEL_TAIL], params[KERNEL_TAIL_WIDTH]
+    eta = params[KERNEL_RAIL_LOSS]
+    w = regular_omega(Om - kap * c)
+    w2 = w * w
+    s_h = support_stiffness_of(w, params[KERNEL_SUPPORT:])
+    if len(e) == 1:
+        s0 = lossy_lattice_triple(0.0, kap, w, L, EI, kGA, rhoA, rhoI, eta)[0]
+        z0 = s_h / (1.0 + s_h * s0)
+        z1 = 0j
+    else:
+        s0, sd, sm = lossy_lattice_triple(e[1] - e[0], kap, w, L, EI, kGA, rhoA, rhoI, eta)
+        s_r = pitch_stiffness_of(w, params[KERNEL_SUPPORT:])
+        a = 0.5 * (s_h + s_r)
+        b = 0.5 * (s_h - s_r)
+        m00 = 1.0 + a * s0 + b * sd
+        m01 = a * sm + b * s0
+        m10 = b * s0 + a * sd
+        m11 = 1.0 + b * sm + a * s0
+        inv_det = 1.0 / (m00 * m11 - m01 * m10)
+        v0_sq = complex(math.cos(2.0 * kap * e[0]), math.sin(2.0 * kap * e[0]))
+        v1_sq = v0_sq.conjugate()
+        z0 = (m11 * (a + b * v1_sq) - m01 * (b + a * v1_sq)) * inv_det
+        z1 = (m00 * (a + b * v0_sq) - m10 * (b + a * v0_sq)) * inv_det
+    factor = complex(1.0, eta if w > 0 else -eta)
+    EIc = EI * factor
+    kGAc = kGA * factor
+    shear_part = EIc * kap * kap + kGAc - rhoI * w2
+    inv_hk = ((kGAc * kap * kap - rhoA * w2) * shear_part - kGAc * kGAc * kap * kap) / shear_part
+    inv_d = 1.0 / (inv_hk + (z0 + z1) / L)
+    scale = -inv_d / L
+    even = scale * (z0 + z1)
+    odd = scale * 1j * (z0 - z1)
+    for jj in range(len(shift)):
+        beta = kap - shift[jj]
+        term = receptance_scalar(beta * beta, w2, EIc, kGAc, rhoA, rhoI) * (
+            even * cos_e[jj] + odd * sin_e[jj])
+        re[jj] = term.real
+        im[jj] = term.imag
     free = inv_d - tail / (kap * kap + b_reg * b_reg)
     re[j0] = free.real
     im[j0] = free.imag
@@ -403,7 +482,13 @@ def _panel(Om, a, b, shift, distances, sides, e, params, cos_e, sin_e, j0, filon
     n_j, n_x = kron.shape
     re = values[:15]
     im = values[15:]
-    if len(e) == 2 and params[15] != params[14]:  # the sleeper's pitch has a mass of its own
+    if params[KERNEL_RAIL_LOSS] != 0.0:
+        for i in range(15):
+            _lossy_integrand(Om, mid + half * _NODES[i], shift, e, params, cos_e, sin_e, j0,
+                             re[i], im[i])
+    # the sleeper's pitch has a mass of its own (support.has_own_pitch)
+    elif len(e) == 2 and (params[KERNEL_SUPPORT + PITCH_MASS]
+                          != params[KERNEL_SUPPORT + HEAVE_MASS]):
         for i in range(15):
             _pitching_integrand(Om, mid + half * _NODES[i], shift, e, params, cos_e, sin_e, j0,
                                 re[i], im[i])
@@ -531,7 +616,7 @@ def _kernel(first, stride, omega, edges, rtol, max_bisections, filon, js, offset
     """
     n_j, n_x = len(js), len(offsets)
     two_pi = 2.0 * math.pi
-    L = params[4]
+    L = params[KERNEL_SPACING]
     shift = two_pi * js / L
     cos_e = np.cos(shift * e[0])
     sin_e = np.sin(shift * e[0])

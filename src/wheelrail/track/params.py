@@ -49,12 +49,17 @@ from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field, fields
 from typing import cast
 
-import numba
 import numpy as np
 
 from .. import paper
 from .._toml import TomlForm, table_fields
 from .._validate import choice, finite_array, integer, non_negative, positive
+from .support import (
+    evaluate,
+    has_own_pitch,
+    pitch_stiffness_of,
+    support_array,
+)
 
 # Table 1 holds tables and a number; these are its tables of numbers.
 _RAIL = cast(Mapping[str, float], paper.TABLE_1["rail"])
@@ -79,6 +84,12 @@ class Rail:
     area : cross-sectional area, m^2
     inertia : second moment of area for vertical bending, m^4
     shear_coefficient : Timoshenko shear coefficient kappa, dimensionless
+    loss_factor : hysteretic material loss factor eta_r of the rail, dimensionless, ``0 <= eta_r
+        < 1`` (default 0, the paper's undamped rail): both moduli become ``E (1 + i eta_r sgn
+        omega)`` and ``G (1 + i eta_r sgn omega)`` at the fixed-frame frequency ``omega``, so
+        that a free bending wave decays by about ``pi eta_r/2`` nepers per wavelength.  Measured
+        rails show 0.01-0.05 at audio frequencies, fitted to track decay rates.  Written to TOML
+        only when non-zero.
     """
 
     density: float = _RAIL["density"]
@@ -87,6 +98,7 @@ class Rail:
     area: float = _RAIL["area"]
     inertia: float = _RAIL["inertia"]
     shear_coefficient: float = _RAIL["shear_coefficient"]
+    loss_factor: float = 0.0
 
     def __post_init__(self):
         """Check every field and store it as a float."""
@@ -99,6 +111,21 @@ class Rail:
             ("shear_coefficient", ""),
         ]:
             object.__setattr__(self, name, positive(f"Rail.{name}", getattr(self, name), unit))
+        loss = non_negative("Rail.loss_factor", self.loss_factor)
+        if not loss < 1.0:
+            raise ValueError(f"Rail.loss_factor must be below 1, got {loss!r}: a loss factor "
+                             "measured on rails is a few hundredths (0 for the paper's rail)")
+        object.__setattr__(self, "loss_factor", loss)
+
+    def modulus_factor(self, omega):
+        """Return ``1 + i eta_r sgn(omega)``, the factor on both moduli at ``omega`` (rad/s).
+
+        Real ones for the undamped rail, in the shape of ``omega``.
+        """
+        sign = np.sign(np.asarray(omega, dtype=float))
+        if self.loss_factor == 0.0:
+            return np.ones_like(sign)
+        return 1.0 + 1j * self.loss_factor * sign
 
     @classmethod
     def named(cls, name: str) -> Rail:
@@ -227,23 +254,6 @@ class PadTable:
                 i = int(bad[0])
                 raise ValueError(f"PadTable.{name} must be > 0 at every frequency ({why}), got "
                                  f"{columns[name][i]:g} at {f[i]:g} Hz")
-
-    def interpolation_constants(self, springs: int) -> list[float]:
-        """Return the table as :func:`support_stiffness_of` reads it, per one of ``springs``.
-
-        Parameters
-        ----------
-        springs : int
-            How many springs share the pad's stiffness.
-
-        Returns
-        -------
-        list of float
-            ``[n, log(omega_1..n), k'_1..n/springs, eta_1..n]`` with ``omega_i = 2 pi f_i``.
-        """
-        omega = 2.0 * np.pi * np.asarray(self.frequency_hz)
-        storage = np.asarray(self.storage_stiffness) / springs
-        return [float(omega.size), *np.log(omega), *storage, *self.loss_factor]
 
 
 @dataclass(frozen=True)
@@ -421,7 +431,7 @@ class Pad:
             ``k_p (1 + i eta_p sgn omega) + i omega c_p``, or the table's interpolation for a
             measured pad (:meth:`measured`), N/m, in the shape of ``omega``.
         """
-        return _evaluate(omega, _support_constants(self, 1, [0.0] * 6))
+        return evaluate(omega, _pad_constants(self, 1))
 
 
 @dataclass(frozen=True)
@@ -474,127 +484,6 @@ class Ballast:
         object.__setattr__(self, "damping", non_negative("Ballast.damping", self.damping, "N s/m"))
         object.__setattr__(self, "loss_factor", non_negative("Ballast.loss_factor",
                                                              self.loss_factor))
-
-
-@numba.njit(cache=True, nogil=True)
-def _measured_pad(omega, constants, rows):
-    """Return a measured pad's stiffness per spring at one frequency ``omega`` (rad/s).
-
-    Linear in log-frequency between the two rows found by bisection, the end rows held beyond
-    the table (``log 0 = -inf``: the first row at ``omega = 0``, where ``sgn 0 = 0`` leaves it
-    real); exactly the rows at the rows.  Written out rather than np.interp, which checks the
-    whole table on every call (ten times the cost of this).
-    """
-    x = math.log(abs(omega)) if omega != 0.0 else -math.inf
-    storage, loss = 10 + rows, 10 + 2 * rows  # where the columns start in constants
-    if x != x:  # NaN stays NaN
-        return complex(x, x)
-    if x <= constants[10]:
-        k, eta = constants[storage], constants[loss]
-    elif x >= constants[9 + rows]:
-        k, eta = constants[storage + rows - 1], constants[loss + rows - 1]
-    else:
-        lo, hi = 0, rows - 1
-        while hi - lo > 1:
-            mid = (lo + hi) // 2
-            if constants[10 + mid] <= x:
-                lo = mid
-            else:
-                hi = mid
-        t = (x - constants[10 + lo]) / (constants[10 + hi] - constants[10 + lo])
-        k = (1.0 - t) * constants[storage + lo] + t * constants[storage + hi]
-        eta = (1.0 - t) * constants[loss + lo] + t * constants[loss + hi]
-    return k * (1.0 + 1j * eta * np.sign(omega))
-
-
-@numba.njit(cache=True, nogil=True)
-def _pad_stiffness(omega, constants):
-    """Return the pad's stiffness per spring at ``omega`` (scalar or 1-D array), rad/s."""
-    rows = int(constants[9])
-    if rows == 0:
-        return constants[0] * (1.0 + 1j * constants[2] * np.sign(omega)) + 1j * omega * constants[1]
-    if isinstance(omega, float):
-        return _measured_pad(omega, constants, rows)
-    pad = np.empty(omega.shape, dtype=np.complex128)
-    for i in range(omega.size):
-        pad[i] = _measured_pad(omega[i], constants, rows)
-    return pad
-
-
-@numba.njit(cache=True, nogil=True)
-def _in_series(pad, omega, constants, mass):
-    """``pad`` in series with the ballast per spring under ``mass`` (kg) at ``omega``."""
-    k_b, c_b, eta_b = constants[3], constants[4], constants[5]
-    below = k_b * (1.0 + 1j * eta_b * np.sign(omega)) + 1j * omega * c_b - mass * omega * omega
-    return pad * below / (pad + below)
-
-
-@numba.njit(cache=True, nogil=True)
-def support_stiffness_of(omega, constants):
-    """Complex stiffness one rail spring meets in heave at the fixed-frame frequency ``omega``.
-
-    The heave channel ``s_h`` of the module docstring: the whole support of each spring when
-    the pair's support matrix is diagonal (the default sleeper inertia, a point pad or the
-    rigid base).  The same code serves a scalar ``omega`` (inside the wavenumber quadrature,
-    once per integrand evaluation) and a 1-D array of them.
-
-    Parameters
-    ----------
-    omega : float or numpy.ndarray
-        Fixed-frame angular frequency, rad/s, any sign.
-    constants : numpy.ndarray
-        :meth:`Track.support_constants`: ``[k_p, c_p, eta_p, k_b, c_b, eta_b, m_s, m_r,
-        on_sleeper, n]`` and, for a measured pad (``n > 0`` rows), ``log(omega_i)``, ``k'_i``
-        and ``eta_i``, ``n`` values each (the pad's ``k_p, c_p, eta_p`` are then not read).
-
-    Returns
-    -------
-    complex or numpy.ndarray
-        The support stiffness (the module docstring), N/m.
-    """
-    pad = _pad_stiffness(omega, constants)
-    if constants[8] == 0.0:
-        return pad
-    return _in_series(pad, omega, constants, constants[6])
-
-
-@numba.njit(cache=True, nogil=True)
-def pitch_stiffness_of(omega, constants):
-    """Complex stiffness one spring of a pair meets in pitch at the fixed-frame ``omega``.
-
-    The pitch channel ``s_r`` of the module docstring: :func:`support_stiffness_of` with the
-    sleeper's mass per spring ``m_s`` replaced by its pitch's, ``m_r = 2 J/d^2``.
-
-    Parameters
-    ----------
-    omega : float or numpy.ndarray
-        Fixed-frame angular frequency, rad/s, any sign.
-    constants : numpy.ndarray
-        As for :func:`support_stiffness_of`.
-
-    Returns
-    -------
-    complex or numpy.ndarray
-        The pitch stiffness per spring, N/m.
-    """
-    pad = _pad_stiffness(omega, constants)
-    if constants[8] == 0.0:
-        return pad
-    return _in_series(pad, omega, constants, constants[7])
-
-
-def _support_constants(pad: Pad, share: int, below: list[float]) -> np.ndarray:
-    """:func:`support_stiffness_of`'s constants for ``1/share`` of ``pad`` on ``below``."""
-    table = [0.0] if pad.table is None else pad.table.interpolation_constants(share)
-    return np.array([pad.stiffness / share, pad.damping / share, pad.loss_factor, *below,
-                     *table])
-
-
-def _evaluate(omega, constants: np.ndarray, channel=support_stiffness_of):
-    """``channel`` (:func:`support_stiffness_of`) at ``omega`` of any shape, in that shape."""
-    omega = np.asarray(omega, dtype=float)
-    flat = channel(np.atleast_1d(omega).ravel(), constants)
-    return flat.reshape(omega.shape)
 
 
 @dataclass(frozen=True)
@@ -673,28 +562,27 @@ class Track(TomlForm):
         return 0.5 * self.sleeper_spacing
 
     def support_constants(self) -> np.ndarray:
-        """Return the support of one rail spring as :func:`support_stiffness_of` reads it.
+        """Return the support of one rail spring as the compiled kernels read it.
 
         Returns
         -------
         numpy.ndarray
-            ``[k_p, c_p, eta_p, k_b, c_b, eta_b, m_s, m_r, on_sleeper, n]`` (per spring; ``m_r``
-            the pitch's mass per spring, ``2 J/d^2`` (:func:`pitch_stiffness_of`), or ``m_s``
-            itself at the default inertia and under a point pad) and, for a measured pad, its
-            ``n`` table rows (:meth:`PadTable.interpolation_constants`).
+            The support constants of :mod:`wheelrail.track.support` (per spring; the pitch's
+            mass per spring is ``2 J/d^2``, or ``m_s`` itself at the default inertia and under a
+            point pad), a measured pad's table with them.
         """
         springs = self.pad.springs
-        below = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
-        if self.sleeper is not None and self.ballast is not None:
-            # Each spring of a pair carries half the sleeper and ballast (module docstring).
-            ballast, sleeper = self.ballast, self.sleeper
-            heave_mass = sleeper.mass / springs
-            pitch_mass = heave_mass
-            if springs == 2 and sleeper.rotational_inertia is not None:
-                pitch_mass = 2.0 * sleeper.rotational_inertia / cast(float, self.pad.separation)**2
-            below = [ballast.stiffness / springs, ballast.damping / springs, ballast.loss_factor,
-                     heave_mass, pitch_mass, 1.0]
-        return _support_constants(self.pad, springs, below)
+        if self.sleeper is None or self.ballast is None:
+            return _pad_constants(self.pad, springs)
+        # Each spring of a pair carries half the sleeper and ballast (module docstring).
+        ballast, sleeper = self.ballast, self.sleeper
+        heave_mass = sleeper.mass / springs
+        pitch_mass = heave_mass
+        if springs == 2 and sleeper.rotational_inertia is not None:
+            pitch_mass = 2.0 * sleeper.rotational_inertia / cast(float, self.pad.separation)**2
+        return _pad_constants(self.pad, springs, ballast=(
+            ballast.stiffness / springs, ballast.damping / springs, ballast.loss_factor),
+            heave_mass=heave_mass, pitch_mass=pitch_mass, on_sleeper=True)
 
     def support_stiffness(self, omega):
         """Complex stiffness one rail spring meets in heave at the fixed-frame frequency ``omega``.
@@ -715,7 +603,7 @@ class Track(TomlForm):
             The pad on the rigid base or in series with the sleeper on the ballast (the module
             docstring), N/m, in the shape of ``omega``.
         """
-        return _evaluate(omega, self.support_constants())
+        return evaluate(omega, self.support_constants())
 
     def support_matrix(self, omega) -> np.ndarray:
         """Return the support matrix ``S`` of one sleeper's springs at the fixed-frame ``omega``.
@@ -736,12 +624,12 @@ class Track(TomlForm):
         """
         omega = np.asarray(omega, dtype=float)
         constants = self.support_constants()
-        heave = _evaluate(omega, constants)
+        heave = evaluate(omega, constants)
         if self.pad.springs == 1:
             return heave[..., None, None]
         other = np.zeros_like(heave)
-        if constants[7] != constants[6]:  # a pitch of its own
-            other = 0.5 * (heave - _evaluate(omega, constants, pitch_stiffness_of))
+        if has_own_pitch(constants):
+            other = 0.5 * (heave - evaluate(omega, constants, pitch_stiffness_of))
             heave = heave - other
         return np.stack([heave, other, other, heave], axis=-1).reshape(omega.shape + (2, 2))
 
@@ -749,11 +637,12 @@ class Track(TomlForm):
         """Plain-data form (for TOML and cache keys), every field written.
 
         A pad's :attr:`Pad.separation` is written only when it was given: otherwise it follows
-        the pad's length, also after the length is edited in the file.  A zero pad loss factor,
-        the absent table of a pad with a constant stiffness and the absent sleeper and ballast
-        of a rigid base are left out (TOML has no ``None``), so a slab track reads and writes as
-        it always has; so is a sleeper's rotational inertia unless it was given.  A ballast's
-        loss factor is always written but may be left out of a file (it is then 0, as a pad's).
+        the pad's length, also after the length is edited in the file.  A zero rail or pad loss
+        factor, the absent table of a pad with a constant stiffness and the absent sleeper and
+        ballast of a rigid base are left out (TOML has no ``None``), so a slab track reads and
+        writes as it always has; so is a sleeper's rotational inertia unless it was given.  A
+        ballast's loss factor is always written but may be left out of a file (it is then 0, as
+        a pad's).
         A measured pad's table is the sub-table ``pad.table`` of three equally long lists,
         ``frequency_hz``, ``storage_stiffness`` and ``loss_factor``.
 
@@ -764,6 +653,8 @@ class Track(TomlForm):
             ``sleeper`` and ``ballast``, and ``sleeper_spacing``.
         """
         out = asdict(self)
+        if out["rail"]["loss_factor"] == 0.0:
+            del out["rail"]["loss_factor"]
         pad = out["pad"]
         if not pad.pop("separation_given"):
             del pad["separation"]
@@ -798,7 +689,8 @@ class Track(TomlForm):
         """
         data = table_fields("Track", data, ("rail", "pad", "sleeper_spacing"),
                             ("sleeper", "ballast"))
-        rail = table_fields("Track.rail", data["rail"], _names(Rail))
+        rail = table_fields("Track.rail", data["rail"],
+                            tuple(n for n in _names(Rail) if n != "loss_factor"), ("loss_factor",))
         measured = isinstance(data["pad"], dict) and "table" in data["pad"]
         # A measured pad's static stiffness is its table's first row and its damping is in the
         # table, so a file need not repeat them (as written, they are checked against it).
@@ -820,6 +712,19 @@ class Track(TomlForm):
                                              ("stiffness", "damping"), ("loss_factor",)))
         return cls(rail=Rail(**rail), pad=Pad(**pad), sleeper_spacing=data["sleeper_spacing"],
                    sleeper=sleeper, ballast=ballast)
+
+
+def _pad_constants(pad: Pad, share: int, **below) -> np.ndarray:
+    """Return the support constants of ``1/share`` of ``pad`` on what is ``below`` it.
+
+    A measured pad's storage stiffness is shared as its constant stiffness is.
+    """
+    table = None
+    if pad.table is not None:
+        table = (pad.table.frequency_hz, np.asarray(pad.table.storage_stiffness) / share,
+                 pad.table.loss_factor)
+    return support_array(pad.stiffness / share, pad.damping / share, pad.loss_factor,
+                         table=table, **below)
 
 
 def _listed(values) -> tuple:

@@ -29,10 +29,19 @@ from .params import Track
 
 
 def _state_matrix(track: Track, omega: np.ndarray) -> np.ndarray:
-    """``C(omega)`` of the module docstring, shape ``(n_omega, 4, 4)``."""
+    """``C(omega)`` of the module docstring, shape ``(n_omega, 4, 4)``.
+
+    With a rail loss factor both moduli carry ``1 + i eta_r sgn omega``
+    (:meth:`Rail.modulus_factor`) and ``C`` is complex.
+    """
     EI, kGA, rhoA, rhoI = beam_constants(track.rail)
     w2 = omega**2
-    C = np.zeros(omega.shape + (4, 4))
+    if track.rail.loss_factor != 0.0:
+        factor = track.rail.modulus_factor(omega)
+        EI, kGA = EI * factor, kGA * factor
+        C = np.zeros(omega.shape + (4, 4), dtype=complex)
+    else:
+        C = np.zeros(omega.shape + (4, 4))
     C[..., 0, 1] = 1.0
     C[..., 1, 0] = -rhoA * w2 / kGA
     C[..., 1, 3] = 1.0
@@ -59,7 +68,8 @@ class FloquetTrack:
         _check_bay_growth(track, omega)
         self.track = track
         self.omega = omega
-        self.kGA = track.rail.shear_stiffness
+        # (per frequency: a rail loss factor makes it complex)
+        self.kGA = track.rail.shear_stiffness * track.rail.modulus_factor(omega)
         L = track.sleeper_spacing
         self.C = _state_matrix(track, omega)
         # expm(C*l) = V exp(lambda*l) V^-1 from one eigendecomposition per frequency; where that
@@ -149,9 +159,9 @@ class FloquetTrack:
         u0 = transfer(first)[..., 0, :]
         u1 = transfer(second)[..., 0, :]
         reach = self.segment(second - first)[..., 0, 1, None]  # u1 per unit jump at the first
-        jump0 = (same[:, None] * u0 + coupling[:, None] * u1) / (
-            self.kGA - coupling[:, None] * reach)
-        jump1 = (coupling[:, None] * u0 + same[:, None] * (u1 + reach * jump0)) / self.kGA
+        kGA = self.kGA[:, None]
+        jump0 = (same[:, None] * u0 + coupling[:, None] * u1) / (kGA - coupling[:, None] * reach)
+        jump1 = (coupling[:, None] * u0 + same[:, None] * (u1 + reach * jump0)) / kGA
         y = transfer(x)
         for xs, jump in ((first, jump0), (second, jump1)):
             if xs < x:
@@ -266,6 +276,23 @@ def _unusual_inputs(track: Track, margin: float = 1.0) -> str:
             (f"the rail-on-pad frequency sqrt({name}/(rho*A*Track.sleeper_spacing))", "rad/s",
              math.sqrt(k / (rail.mass_per_length * L)), 1e1, 1e5),
         ]
+    # Damping as the loss it gives at the rail-on-pad (sleeper-on-ballast) frequency: an absurd
+    # one makes the support so stiff that a wave cannot cross a bay in double precision.
+    rail_on_pad = math.sqrt(pad.stiffness / (rail.mass_per_length * L))
+    losses = [("Pad.loss_factor", pad.loss_factor),
+              ("the pad's viscous loss at the rail-on-pad frequency, Pad.damping*sqrt("
+               "Pad.stiffness/(rho*A*Track.sleeper_spacing))/Pad.stiffness",
+               pad.damping * rail_on_pad / pad.stiffness)]
+    if pad.table is not None:
+        losses.append(("the largest loss factor of Pad.table", max(pad.table.loss_factor)))
+    if track.ballast is not None and track.sleeper is not None:
+        ballast = track.ballast
+        losses += [("Ballast.loss_factor", ballast.loss_factor),
+                   ("the ballast's viscous loss at the sleeper-on-ballast frequency, "
+                    "Ballast.damping*sqrt(Ballast.stiffness/Sleeper.mass)/Ballast.stiffness",
+                    ballast.damping * math.sqrt(ballast.stiffness / track.sleeper.mass)
+                    / ballast.stiffness)]
+    scales += [(name, "", value, 0.0, 10.0) for name, value in losses]
     odd = [f"{name} is {value:.3g}{' ' + unit if unit else ''} (real tracks: {lo:g} to {hi:g})"
            for name, unit, value, lo, hi in scales if not lo / margin <= value <= hi * margin]
     return "The track is outside the range of real tracks: " + "; ".join(odd) + ". " if odd else ""
@@ -300,5 +327,7 @@ def stationary_receptance(track: Track, omega, x: float, xi: float) -> np.ndarra
     shape = omega.shape
     omega = omega.ravel()
     negative = omega < 0
+    if omega.size == 0:
+        return np.empty(shape, dtype=complex)
     out = FloquetTrack(track, np.abs(omega)).receptance(finite("x", x, "m"), finite("xi", xi, "m"))
     return np.where(negative, np.conj(out), out).reshape(shape)
