@@ -1,6 +1,7 @@
 """Track benchmarks: Numba compile time, stationary receptance, moving-load harmonics Q_j, and the
 cold rail Green's function G^R at the paper's resolution, with a scaling table and the cost of the
-ballasted track's G^R (sleepers on ballast) against the slab track's.
+ballasted track's G^R (sleepers on ballast) and of the ballasted track on point pads (its step
+chosen: the pinned-pinned vibration rings for seconds) against the slab track's.
 
 Run: ``python benchmarks/bench_track.py [--quick]``.  Every cold figure is measured in a fresh
 process with an empty cache (and, for the compile time, an empty Numba cache); wall and CPU time
@@ -71,8 +72,14 @@ out["total"] = (time.perf_counter() - t_all, time.process_time() - c_all)
 print(json.dumps(out))
 """
 
+# The ballasted track of issue 23 with one point pad per sleeper (the reference implementations'
+# default): a point pad sits on the node of the pinned-pinned vibration between sleepers, which
+# then rings for seconds, so that 0.5 Hz is too coarse and the step is chosen finer.
+POINT_PAD = ("dataclasses.replace(wr.Track.ballasted(), pad=wr.Pad(stiffness=3.5e8, damping=3e4, "
+             "length=0.15, springs=1))")
+
 BUILD = """
-import json, time
+import dataclasses, json, time
 def peak_mb():
     # VmHWM, not getrusage's ru_maxrss: Linux carries the latter over from the parent at fork
     with open("/proc/self/status") as status:
@@ -80,14 +87,15 @@ def peak_mb():
 import wheelrail as wr
 imported_mb = peak_mb()
 from wheelrail.track.moving import moving_harmonics
-track = wr.Track.{track}()
+track = {track}
 moving_harmonics(track, 10.0, [1.0, 2.0], (0.0,), 2)  # compiled code from the cache
 loaded_mb = peak_mb()
 t, c = time.perf_counter(), time.process_time()
 gf = wr.rail_greens_function(track, speed={speed}, offsets={offsets}, df_hz={df},
                              harmonics={harmonics})
 wall, cpu = time.perf_counter() - t, time.process_time() - c
-print(json.dumps(dict(wall=wall, cpu=cpu, evaluations=gf.evaluations,
+print(json.dumps(dict(wall=wall, cpu=cpu, evaluations=gf.evaluations, df=gf.df_hz,
+                      resolution=gf.resolution,
                       band_df=gf.band_df_hz, g_mb=gf.g.nbytes / 1e6, rss_mb=peak_mb(),
                       imported_mb=imported_mb, loaded_mb=loaded_mb)))
 """
@@ -104,8 +112,13 @@ def fresh_process(code: str, numba_cache: str | None = None) -> dict:
     return json.loads(done.stdout.strip().splitlines()[-1])
 
 
-def cold_build(df: float, harmonics: int, offsets: tuple, track: str = "paper") -> dict:
-    """The cold G^R of ``wr.Track.<track>()`` in a fresh process (see :func:`fresh_process`)."""
+def cold_build(df: float | None, harmonics: int, offsets: tuple,
+               track: str = "wr.Track.paper()") -> dict:
+    """The cold G^R of the track ``track`` (an expression) in a fresh process.
+
+    ``df`` None: the step chosen by :func:`wheelrail.rail_greens_function`.  See
+    :func:`fresh_process`.
+    """
     return fresh_process(BUILD.format(speed=SPEED, offsets=offsets, df=df, harmonics=harmonics,
                                       track=track))
 
@@ -162,12 +175,19 @@ def main(quick: bool) -> None:
           f"{base['rss_mb'] - base['loaded_mb']:.0f} MB above that (table "
           f"{base['g_mb']:.0f} MB)")
 
-    ballasted = cold_build(df, 15, (0.0, 2.5, -2.5), track="ballasted")
+    ballasted = cold_build(df, 15, (0.0, 2.5, -2.5), track="wr.Track.ballasted()")
     print(f"G^R cold, the same for Track.ballasted(): wall {ballasted['wall']:.2f} s, CPU "
           f"{ballasted['cpu']:.2f} s; {ballasted['evaluations']:.3g} evaluations; CPU "
           f"{ballasted['cpu'] / base['cpu']:.2f} x the "
           f"slab track's (target <= 1.5), evaluations "
           f"{ballasted['evaluations'] / base['evaluations']:.2f} x")
+
+    point = cold_build(None, 15, (0.0, 2.5, -2.5), track=POINT_PAD)
+    print(f"G^R cold, the same for the ballasted track on point pads, step chosen: wall "
+          f"{point['wall']:.2f} s, CPU {point['cpu']:.2f} s; {point['evaluations']:.3g} "
+          f"evaluations; CPU {point['cpu'] / base['cpu']:.2f} x the slab track's (target <= 1.5 "
+          f"once the ringing is represented exactly); df_hz = {point['df']:g} Hz: "
+          f"{point['resolution']}")
 
     print("scaling of the cold G^R (wall s, CPU s, evaluations, finest and coarsest "
           "quadrature step Hz):")

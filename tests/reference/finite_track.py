@@ -369,10 +369,11 @@ class FiniteTrack:
     def _periodic_end(self, omega, side):
         """Exact dynamic stiffness of the semi-infinite periodic FE track beyond an end.
 
-        The end bay (the rail without the absorbing layer's loss, same mesh and pad as every bay) is condensed to its end DOFs;
-        its transfer matrix ``[u; q]_(n+1) = T [u; q]_n`` (``q`` the force the left part exerts on
-        the right part) is diagonalised, and the Bloch waves that decay away from the model
-        (``|mu| < 1`` to the right, ``|mu| > 1`` to the left) give ``q = Q U^-1 u`` at the end.
+        The end bay (the rail without the absorbing layer's loss, same mesh and pad as every bay)
+        is condensed to its end DOFs; its transfer matrix ``[u; q]_(n+1) = T [u; q]_n`` (``q``
+        the force the left part exerts on the right part) is diagonalised, and the Bloch waves
+        that decay away from the model (``|mu| < 1`` to the right, ``|mu| > 1`` to the left)
+        give ``q = Q U^-1 u`` at the end.
         """
         Kb, Mb, Sb = self._bays[side]
         rail = 1.0 + 1j * self.eta_r * np.sign(omega)

@@ -31,8 +31,9 @@ share of the ``Q_j`` is computed by quadrature only on the coarsest grid ``df*2^
 wrap around; the ``Q_j`` on the ``df`` grid then follow by zero padding those time functions,
 and the top 50 Hz of the band (where the window that makes this exact is not 1) are computed
 directly.  At the paper's resolution the windows below 1.5 kHz take 2-4 Hz, those above 8-16 Hz
-(:attr:`RailGreensFunction.band_df_hz`).  A ``df_hz`` so coarse that the response wraps around
-at more than 0.1 % of its peak is refused.
+(:attr:`RailGreensFunction.band_df_hz`).  A ``df_hz`` given so coarse that the response wraps
+around at more than 0.1 % of its peak is refused; with ``df_hz=None`` the coarsest of 0.5 Hz and
+its halves on which it does not is chosen (:func:`rail_greens_function`).
 
 Second route (:func:`moving_point_impulse_response`): an impulse has no duration, so
 ``G^R(x', p, tau) = g_stat(x = p + x', xi = p - c*tau, tau)``, the stationary impulse response
@@ -61,7 +62,7 @@ from .moving import (
 from .params import Track
 from .stationary import FloquetTrack
 
-_SCHEMA = 6  # bump when the meaning or layout of the cached table changes
+_SCHEMA = 7  # bump when the meaning or layout of the cached table changes
 # Tolerated wrap-around of each window's coarse-grid time functions, of the peak of G^R: the
 # error it leaves in Q_j is at most about 5-15 times this, relative to the driving-point peak
 # (benchmarks/bench_track.py, tests/test_track_greens.py).
@@ -112,9 +113,12 @@ class RailGreensFunction:
     g: np.ndarray = field(repr=False)
     q: np.ndarray = field(repr=False)  # (n_freq, n_harmonics, n_offsets) complex, f = k*df >= 0
     noncausal: np.ndarray = field(repr=False)  # per offset: max|G(tau < 0)| / max|G(tau >= 0)|
-    evaluations: int = 0  # wavenumber-integrand evaluations the table took to build
+    # wavenumber-integrand evaluations the table took to build (a step chosen: with its tries)
+    evaluations: int = 0
     # frequency step of the quadrature in each window of the band (Hz; see rail_greens_function)
     band_df_hz: tuple[float, ...] = ()
+    # how df_hz was set: "requested", or why it was chosen (rail_greens_function with df_hz=None)
+    resolution: str = "requested"
 
     @property
     def tau_max(self) -> float:
@@ -208,7 +212,7 @@ def rail_greens_function(
     speed: float,
     offsets=(0.0,),
     f_max_hz: float = 4000.0,
-    df_hz: float = 0.5,
+    df_hz: float | None = None,
     harmonics: int = 15,
     duration: float | None = None,
     oversample: int = 4,
@@ -225,9 +229,15 @@ def rail_greens_function(
         within +-500 m (the cost grows with the offset)
     f_max_hz : highest load frequency, Hz (the paper: 4000; at most 20 kHz, the verified range
         of the moving-load receptance)
-    df_hz : frequency step, Hz (the paper: 0.5); the Green's function is held for
-        ``tau < 1/(2*df_hz)``, and refused if the response has not decayed by then (so that what
-        wraps around in the discrete transform stays below 0.1 % of the peak)
+    df_hz : frequency step, Hz, or ``None`` (default) to have it chosen.  The Green's function
+        is held for ``tau < 1/(2*df_hz)``; what wraps around in the discrete transform must stay
+        below 0.1 % of the peak.  A step given is refused if the response has not decayed by
+        then.  ``None`` takes the paper's 0.5 Hz (``f_max_hz/n``, the nearest below it, if 0.5
+        does not divide ``f_max_hz``; finer if ``duration`` asks for it) wherever the response
+        has decayed within it, exactly the table ``df_hz=0.5`` gives, and else the coarsest of
+        its halves on which it has: a lightly damped track (point pads, which sit on the node
+        of the rail's pinned-pinned vibration between sleepers, and an undamped rail) rings
+        for more than a second.  :attr:`RailGreensFunction.resolution` says why.
     harmonics : J, harmonics ``j = -J..J`` of the load position (the paper: 15), at most 200
     duration : longest delay the caller needs, s; refused if ``df_hz`` cannot resolve it
     oversample : time samples per ``1/(2*f_max_hz)``, 1 to 64
@@ -243,33 +253,52 @@ def rail_greens_function(
     share of the ``Q_j`` is computed by quadrature on the coarsest frequency grid ``df_hz*2^k``
     on which its response has decayed before it wraps around, and carried to ``df_hz`` exactly
     by zero padding in time (see :attr:`RailGreensFunction.band_df_hz`): the lightly damped
-    vibrations below about 1.5 kHz ring longest and need the finest grid.
+    vibrations below about 1.5 kHz ring longest and need the finest grid.  A step chosen is
+    tried from the coarsest down, each try reusing the frequencies the ones before computed, and
+    the table is stored as the one for that step (a later call with it given takes it).
     """
     quad = quadrature or Quadrature()
     inputs = _table_inputs(track, speed, offsets, f_max_hz, df_hz, harmonics, duration, oversample,
                            taper, quad)
-    speed, offsets, f_max_hz, df_hz, harmonics, oversample, taper = (
-        inputs[k] for k in ("speed", "offsets", "f_max_hz", "df_hz", "harmonics", "oversample",
-                            "taper"))
+    speed, offsets, f_max_hz, harmonics, oversample, taper = (
+        inputs[k] for k in ("speed", "offsets", "f_max_hz", "harmonics", "oversample", "taper"))
+    step = _shear_step(track)
+    at_load = [i for i, x in enumerate(offsets) if x == 0.0]
 
-    def compute():
-        step = _shear_step(track)
-        at_load = [i for i, x in enumerate(offsets) if x == 0.0]
-        j0 = harmonics
-        q, evaluations, band_df = _spectrum(track, speed, offsets, f_max_hz, df_hz,
-                                                harmonics, quad, step, at_load)
-        g, noncausal = _time_table(q, f_max_hz, df_hz, taper, oversample,
-                                   track.sleeper_spacing, step, at_load, j0)
+    def compute(df, known=None):
+        q, evaluations, band_df = _spectrum(track, speed, offsets, f_max_hz, df, harmonics, quad,
+                                            step, at_load, known)
+        g, noncausal = _time_table(q, f_max_hz, df, taper, oversample, track.sleeper_spacing,
+                                   step, at_load, harmonics)
         return {"q": q, "g": g, "noncausal": noncausal, "evaluations": evaluations,
                 "band_df_hz": band_df}
 
-    table = cache.cached_arrays(_CACHE_KIND, inputs, compute)
+    def explicit(df):
+        return _table_inputs(track, speed, offsets, f_max_hz, df, harmonics, None, oversample,
+                             taper, quad)
+
+    if df_hz is None:
+        built: dict = {}
+
+        def choose():
+            df, resolution, table = _choose_step(compute, inputs["coarsest_df_hz"], explicit)
+            built.update(table)
+            return {"df_hz": df, "resolution": resolution}
+
+        # The choice is stored apart from the table, which is stored as the one for its step.
+        chosen = cache.cached_arrays(_CACHE_KIND, inputs, choose)
+        df = float(chosen["df_hz"])
+        resolution = str(chosen["resolution"])
+        table = cache.cached_arrays(_CACHE_KIND, explicit(df), lambda: built or compute(df))
+    else:
+        df, resolution = inputs["df_hz"], "requested"
+        table = cache.cached_arrays(_CACHE_KIND, inputs, lambda: compute(df))
     return RailGreensFunction(
         track=track,
         speed=speed,
         offsets=offsets,
         f_max_hz=f_max_hz,
-        df_hz=df_hz,
+        df_hz=df,
         harmonics=harmonics,
         tau_step=1.0 / (2.0 * f_max_hz * oversample),
         g=table["g"],
@@ -277,7 +306,52 @@ def rail_greens_function(
         noncausal=table["noncausal"],
         evaluations=int(table["evaluations"]),
         band_df_hz=tuple(float(x) for x in table["band_df_hz"]),
+        resolution=resolution,
     )
+
+
+def _choose_step(compute, coarsest: float, explicit) -> tuple[float, str, dict]:
+    """Find the coarsest of ``coarsest/2^k`` on which the response decays; build its table.
+
+    ``compute(df, known)`` builds the table on the step ``df`` (raising :class:`_NotDecayed`
+    if it wraps around), ``explicit(df)`` checks that such a table may be held (its size).
+    Returns the step, the sentence that says why it was chosen, and the table.
+    """
+    known: dict = {}
+    df = coarsest
+    tried = []
+    spent = 0  # integrand evaluations of the tries that did not do
+    for _ in range(_MOST_HALVINGS + 1):
+        try:
+            table = compute(df, known)
+        except _NotDecayed as wrapped:
+            tried.append((df, wrapped.level))
+            spent += wrapped.evaluations
+            df = 0.5 * df
+            try:
+                explicit(df)
+            except ValueError as too_big:
+                raise ValueError(f"{wrapped}, and no finer step can be held: {too_big}. "
+                                 f"{_LIGHTLY_DAMPED}") from None
+            continue
+        table["evaluations"] += spent
+        if not tried:
+            return df, f"df_hz = {df:g} Hz (the response decays within {0.5 / df:.4g} s)", table
+        reasons = ", ".join(f"at {d:g} Hz it wraps around at {level:.2%} of its peak"
+                            for d, level in tried)
+        return df, (f"df_hz = {df:g} Hz chosen, the coarsest on which the rail's response has "
+                    f"decayed within 1/(2 df_hz) = {0.5 / df:.4g} s ({reasons}; tolerated "
+                    f"{_LEAKAGE_BOUND:.1%}): {_LIGHTLY_DAMPED}"), table
+    raise ValueError(f"the rail's response has not decayed within {1.0 / df:.4g} s (df_hz = "
+                     f"{2 * df:g} Hz wraps around at {tried[-1][1]:.2%} of its peak). "
+                     f"{_LIGHTLY_DAMPED}")
+
+
+_MOST_HALVINGS = 4  # of the coarsest step, when the step is chosen (0.5 Hz: down to 1/32 Hz)
+_LIGHTLY_DAMPED = ("the track is lightly damped: the rail's vibration between sleepers (its "
+                   "pinned-pinned resonance, on whose nodes point pads sit) rings for seconds; "
+                   "a rail loss factor (Rail.loss_factor, a few hundredths on real rails) or "
+                   "more pad damping shortens it")
 
 
 def rail_table_key(
@@ -286,8 +360,9 @@ def rail_table_key(
     speed: float,
     offsets=(0.0,),
     f_max_hz: float = 4000.0,
-    df_hz: float = 0.5,
+    df_hz: float | None = None,
     harmonics: int = 15,
+    duration: float | None = None,
     oversample: int = 4,
     taper: float = BAND_TAPER,
     quadrature: Quadrature | None = None,
@@ -296,22 +371,35 @@ def rail_table_key(
 
     Equal keys mean the same table (and the same cache entry): a parameter study groups its
     runs by it, so that each table is computed once.  The arguments are checked as
-    :func:`rail_greens_function` checks them.
+    :func:`rail_greens_function` checks them (``duration`` only matters when ``df_hz`` is
+    ``None``: it bounds the step chosen).
     """
-    inputs = _table_inputs(track, speed, offsets, f_max_hz, df_hz, harmonics, None, oversample,
-                           taper, quadrature or Quadrature())
+    inputs = _table_inputs(track, speed, offsets, f_max_hz, df_hz, harmonics, duration,
+                           oversample, taper, quadrature or Quadrature())
     return cache.key_text(_CACHE_KIND, inputs)
 
 
 def _table_inputs(track, speed, offsets, f_max_hz, df_hz, harmonics, duration, oversample, taper,
                   quad) -> dict:
-    """Check the arguments of :func:`rail_greens_function`; return them as the table's inputs."""
+    """Check the arguments of :func:`rail_greens_function`; return them as the table's inputs.
+
+    With ``df_hz=None`` the inputs are those of the choice of a step: ``df_hz`` ``None`` and the
+    coarsest step tried, ``coarsest_df_hz`` (0.5 Hz, or the nearest below it that divides
+    ``f_max_hz``, halved until it holds ``duration``).
+    """
     if not isinstance(track, Track):
         raise ValueError(f"track must be a wheelrail.Track, got {type(track).__name__}")
     speed = non_negative("speed", speed, "m/s")
     check_speed(track, speed)
     f_max_hz = positive("f_max_hz", f_max_hz, "Hz")
     check_frequency("f_max_hz", f_max_hz)
+    chosen = df_hz is None
+    if chosen:  # the coarsest step tried: 0.5 Hz (or the nearest below that divides f_max_hz),
+        # halved while it cannot hold the duration asked for
+        df_hz = f_max_hz / math.ceil(f_max_hz / 0.5 * (1 - 1e-12))
+        while duration is not None and positive("duration", duration, "s") > 0.5 / df_hz:
+            df_hz *= 0.5
+        duration = None
     df_hz = positive("df_hz", df_hz, "Hz")
     harmonics = whole_number("harmonics", harmonics, 0, MOST_HARMONICS)
     oversample = whole_number("oversample", oversample, 1, _MOST_OVERSAMPLE)
@@ -344,7 +432,7 @@ def _table_inputs(track, speed, offsets, f_max_hz, df_hz, harmonics, duration, o
             f"df_hz = {df_hz} Hz resolves delays up to {0.5 / df_hz:.4g} s only, but duration = "
             f"{duration} s was requested; use df_hz <= {0.5 / duration:.4g}"
         )
-    return {
+    inputs = {
         "schema": _SCHEMA,
         "track": track.to_dict(),
         "speed": speed,
@@ -356,6 +444,10 @@ def _table_inputs(track, speed, offsets, f_max_hz, df_hz, harmonics, duration, o
         "taper": float(taper),
         "quadrature": quad.__dict__,
     }
+    if chosen:
+        inputs["coarsest_df_hz"] = df_hz
+        inputs["df_hz"] = None
+    return inputs
 
 
 def _step_spectrum(step: float, freq: np.ndarray) -> np.ndarray:
@@ -363,11 +455,23 @@ def _step_spectrum(step: float, freq: np.ndarray) -> np.ndarray:
     return step / (2j * np.pi * freq + 1.0 / _STEP_DECAY)
 
 
-def _spectrum(track, speed, offsets, f_max, df, harmonics, quad, step, at_load):
+class _NotDecayed(ValueError):
+    """The response has not decayed within ``1/(2*df)``: it wraps around at ``level`` of it."""
+
+    def __init__(self, message: str, level: float, evaluations: int):
+        super().__init__(message)
+        self.level = level
+        self.evaluations = evaluations  # what the try took (its frequencies are kept)
+
+
+def _spectrum(track, speed, offsets, f_max, df, harmonics, quad, step, at_load, known=None):
     """Compute ``Q_j(x', k*df)`` for ``0 <= k*df <= f_max``.
 
     Returns the table, the integrand evaluations it took and the quadrature's frequency step in
-    each band (:func:`_bands`).
+    each band (:func:`_bands`).  ``known`` (a dict, optional) holds the ``Q_j`` already computed,
+    by frequency in Hz: they are taken from it (each frequency's quadrature is independent of
+    the others, so the table is the same) and what is computed is added to it; then a response
+    that has not decayed raises :class:`_NotDecayed` without looking for a step that would do.
     ``G^R`` decays (through the pad damping) long before the ``1/(2*df)`` a fine ``df`` holds, so
     the spectrum is oversampled, and the more so the higher the frequency: the lightly damped
     rail-on-pad and pinned-pinned vibrations below about 1.5 kHz ring longest.  So the band is
@@ -396,12 +500,22 @@ def _spectrum(track, speed, offsets, f_max, df, harmonics, quad, step, at_load):
         if len(index) == 0:
             return
         freq = index * df
+        if known is not None:
+            have = np.array([f in known for f in freq.tolist()], dtype=bool)
+            for k, f in zip(index[have].tolist(), freq[have].tolist(), strict=True):
+                q[k] = known[f]
+            done[index[have]] = True
+            index, freq = index[~have], freq[~have]
+            if len(index) == 0:
+                return
         qk, ev = harmonics_and_evaluations(track, speed, 2 * np.pi * freq, offsets, harmonics,
                                            quad)
         qk[:, j0, at_load] -= _step_spectrum(step, freq)[:, None]
         q[index] = qk
         done[index] = True
         evaluations += int(ev.sum())
+        if known is not None:
+            known.update(zip(freq.tolist(), qk, strict=True))
 
     freq = np.arange(n_pos + 1) * df
     edge = _edge_window(freq, f_max)
@@ -435,16 +549,17 @@ def _spectrum(track, speed, offsets, f_max, df, harmonics, quad, step, at_load):
         fill(np.arange(n_pos + 1))
         level = _wrap_around(q, df, f_max)
     if level > _LEAKAGE_BOUND:
+        what = (f"df_hz = {df:g} Hz holds delays up to {0.5 / df:.4g} s only, but the rail's "
+                f"response has not decayed by then (it wraps around at {level:.1%} of its peak, "
+                f"more than {_LEAKAGE_BOUND:.1%})")
+        if known is not None:
+            raise _NotDecayed(what, level, evaluations)
         enough = _decayed_step(track, speed, offsets, f_max, df, harmonics, quad, q, step,
                                at_load)
         advice = (f"use df_hz <= {enough:.4g}" if enough is not None else
                   f"use a df_hz well below {df} Hz, or a better damped track (under point pads "
                   "the rail's pinned-pinned vibration between sleepers is barely damped)")
-        raise ValueError(
-            f"df_hz = {df} Hz holds delays up to {0.5 / df:.4g} s only, but the rail's response "
-            f"has not decayed by then (it wraps around at {level:.1%} of its peak, more than "
-            f"{_LEAKAGE_BOUND:.1%}); {advice}"
-        )
+        raise ValueError(f"{what}; leave df_hz out (None) to have a step chosen, or {advice}")
     todo = ~done
     if todo.any():
         q[todo] = _padded_windows(q, bands, steps)[todo]

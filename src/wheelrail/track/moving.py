@@ -358,6 +358,18 @@ def _pitching_integrand(Om, kap, shift, e, params, cos_e, sin_e, j0, re, im):
     s_h = support_stiffness_of(w, params[KERNEL_SUPPORT:])
     s_r = pitch_stiffness_of(w, params[KERNEL_SUPPORT:])
     s0, sd, sm = reduced_lattice_triple(e[1] - e[0], kap, w, L, EI, kGA, rhoA, rhoI)
+    uz0, uz1 = _pair_solution(s_h, s_r, s0, sd, sm, kap, e[0])
+    _harmonic_terms(kap, w2, uz0, uz1, shift, params, cos_e, sin_e, j0, re, im)
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _pair_solution(s_h, s_r, s0, sd, sm, kap, e0):
+    """``(z_0, z_1)`` of a spring pair at ``-+d/2`` (``e0 = -d/2``) on the support matrix ``S``.
+
+    ``S = [[a, b], [b, a]]``, ``a, b = (s_h +- s_r)/2``, and the reduced lattice sums
+    ``S'(0), S'(d), S'(-d)``: ``z = (I + S A')^-1 S v`` weighted by ``conj(v)``
+    (:func:`_pitching_integrand`).
+    """
     a = 0.5 * (s_h + s_r)
     b = 0.5 * (s_h - s_r)
     m00 = 1.0 + a * s0 + b * sd
@@ -365,11 +377,11 @@ def _pitching_integrand(Om, kap, shift, e, params, cos_e, sin_e, j0, re, im):
     m10 = b * s0 + a * sd
     m11 = 1.0 + b * sm + a * s0
     inv_det = reciprocal(m00 * m11 - m01 * m10)
-    v0_sq = complex(math.cos(2.0 * kap * e[0]), math.sin(2.0 * kap * e[0]))
+    v0_sq = complex(math.cos(2.0 * kap * e0), math.sin(2.0 * kap * e0))
     v1_sq = v0_sq.conjugate()
     uz0 = (m11 * (a + b * v1_sq) - m01 * (b + a * v1_sq)) * inv_det
     uz1 = (m00 * (a + b * v0_sq) - m10 * (b + a * v0_sq)) * inv_det
-    _harmonic_terms(kap, w2, uz0, uz1, shift, params, cos_e, sin_e, j0, re, im)
+    return uz0, uz1
 
 
 @numba.njit(cache=True, nogil=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
@@ -423,18 +435,8 @@ def _lossy_integrand(Om, kap, shift, e, params, cos_e, sin_e, j0, re, im):
         z1 = 0j
     else:
         s0, sd, sm = lossy_lattice_triple(e[1] - e[0], kap, w, L, EI, kGA, rhoA, rhoI, eta)
-        s_r = pitch_stiffness_of(w, params[KERNEL_SUPPORT:])
-        a = 0.5 * (s_h + s_r)
-        b = 0.5 * (s_h - s_r)
-        m00 = 1.0 + a * s0 + b * sd
-        m01 = a * sm + b * s0
-        m10 = b * s0 + a * sd
-        m11 = 1.0 + b * sm + a * s0
-        inv_det = 1.0 / (m00 * m11 - m01 * m10)
-        v0_sq = complex(math.cos(2.0 * kap * e[0]), math.sin(2.0 * kap * e[0]))
-        v1_sq = v0_sq.conjugate()
-        z0 = (m11 * (a + b * v1_sq) - m01 * (b + a * v1_sq)) * inv_det
-        z1 = (m00 * (a + b * v0_sq) - m10 * (b + a * v0_sq)) * inv_det
+        z0, z1 = _pair_solution(s_h, pitch_stiffness_of(w, params[KERNEL_SUPPORT:]), s0, sd, sm,
+                                kap, e[0])
     factor = complex(1.0, eta if w > 0 else -eta)
     EIc = EI * factor
     kGAc = kGA * factor

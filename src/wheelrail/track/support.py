@@ -190,20 +190,8 @@ def support_stiffness_of(omega, constants):
 def pitch_stiffness_of(omega, constants):
     """Complex stiffness one spring of a pair meets in pitch at the fixed-frame ``omega``.
 
-    The pitch channel ``s_r``: :func:`support_stiffness_of` with the sleeper's mass per spring
-    ``m_s`` replaced by its pitch's, ``m_r = 2 J/d^2``.
-
-    Parameters
-    ----------
-    omega : float or numpy.ndarray
-        Fixed-frame angular frequency, rad/s, any sign.
-    constants : numpy.ndarray
-        The support constants (:func:`support_array`).
-
-    Returns
-    -------
-    complex or numpy.ndarray
-        The pitch stiffness per spring, N/m.
+    The pitch channel ``s_r``, N/m: :func:`support_stiffness_of` (same arguments) with the
+    sleeper's mass per spring ``m_s`` replaced by its pitch's, ``m_r = 2 J/d^2``.
     """
     pad = _pad_stiffness(omega, constants)
     if constants[ON_SLEEPER] == 0.0:
