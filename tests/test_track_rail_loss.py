@@ -5,7 +5,8 @@ independent routes: the free rail's dispersion relation and the Euler-Bernoulli 
 closed form, the finite-element reference track with the same complex moduli, the moving-load
 harmonics at rest against the transfer matrices for every kind of support, and the moving
 Green's function against the stationary impulse response along the moving point (Mazilu's
-route).  The undamped rail is the paper's and is left exactly as it was (the other test files).
+route).  The undamped rail is the paper's and is computed exactly as before (the other test
+files).
 """
 
 import dataclasses
@@ -45,14 +46,16 @@ def test_a_loss_factor_outside_0_to_1_is_refused_by_name(bad):
         wr.Rail(loss_factor=bad)
 
 
-def test_the_loss_factor_round_trips_through_toml_and_is_absent_at_zero():
+def test_the_loss_factor_round_trips_through_toml_and_may_be_left_out_of_a_file():
     lossy = _lossy(wr.Track.ballasted(), 0.02)
     data = lossy.to_dict()
     assert data["rail"]["loss_factor"] == 0.02
     assert wr.Track.from_dict(data) == lossy
-    # (an undamped rail writes as it always has: its files and cache keys are unchanged)
-    assert "loss_factor" not in wr.Track.paper().to_dict()["rail"]
-    assert wr.Track.from_dict(wr.Track.paper().to_dict()) == wr.Track.paper()
+    assert wr.Track.from_toml(lossy.to_toml()) == lossy
+    # (a file written before the field existed reads as the undamped rail)
+    old = wr.Track.paper().to_dict()
+    del old["rail"]["loss_factor"]
+    assert wr.Track.from_dict(old) == wr.Track.paper()
 
 
 @pytest.mark.parametrize("freq", [5.0, 300.0, 3000.0, -700.0])

@@ -88,8 +88,8 @@ class Rail:
         < 1`` (default 0, the paper's undamped rail): both moduli become ``E (1 + i eta_r sgn
         omega)`` and ``G (1 + i eta_r sgn omega)`` at the fixed-frame frequency ``omega``, so
         that a free bending wave decays by about ``pi eta_r/2`` nepers per wavelength.  Measured
-        rails show 0.01-0.05 at audio frequencies, fitted to track decay rates.  Written to TOML
-        only when non-zero.
+        rails show 0.01-0.05 at audio frequencies, fitted to track decay rates.  Always written
+        to TOML; a file may leave it out (0).
     """
 
     density: float = _RAIL["density"]
@@ -637,12 +637,12 @@ class Track(TomlForm):
         """Plain-data form (for TOML and cache keys), every field written.
 
         A pad's :attr:`Pad.separation` is written only when it was given: otherwise it follows
-        the pad's length, also after the length is edited in the file.  A zero rail or pad loss
-        factor, the absent table of a pad with a constant stiffness and the absent sleeper and
-        ballast of a rigid base are left out (TOML has no ``None``), so a slab track reads and
-        writes as it always has; so is a sleeper's rotational inertia unless it was given.  A
-        ballast's loss factor is always written but may be left out of a file (it is then 0, as
-        a pad's).
+        the pad's length, also after the length is edited in the file.  A zero pad loss factor,
+        the absent table of a pad with a constant stiffness and the absent sleeper and ballast
+        of a rigid base are left out (TOML has no ``None``), so a slab track reads and writes as
+        it always has; so is a sleeper's rotational inertia unless it was given.  The rail's and
+        a ballast's loss factors are always written but may be left out of a file (they are
+        then 0, as a pad's).
         A measured pad's table is the sub-table ``pad.table`` of three equally long lists,
         ``frequency_hz``, ``storage_stiffness`` and ``loss_factor``.
 
@@ -653,8 +653,6 @@ class Track(TomlForm):
             ``sleeper`` and ``ballast``, and ``sleeper_spacing``.
         """
         out = asdict(self)
-        if out["rail"]["loss_factor"] == 0.0:
-            del out["rail"]["loss_factor"]
         pad = out["pad"]
         if not pad.pop("separation_given"):
             del pad["separation"]
