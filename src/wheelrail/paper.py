@@ -28,6 +28,7 @@ TABLE_1 = MappingProxyType({
         "area": 7.69e-3,  # A, m^2
         "inertia": 30.55e-6,  # I, m^4
         "shear_coefficient": 0.4,  # kappa
+        "loss_factor": 0.0,  # eta_r: the paper's rail is undamped
     }),
     "pad": MappingProxyType({
         "stiffness": 5.5e7,  # k_p, N/m

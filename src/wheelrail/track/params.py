@@ -98,7 +98,7 @@ class Rail:
     area: float = _RAIL["area"]
     inertia: float = _RAIL["inertia"]
     shear_coefficient: float = _RAIL["shear_coefficient"]
-    loss_factor: float = 0.0
+    loss_factor: float = _RAIL["loss_factor"]
 
     def __post_init__(self):
         """Check every field and store it as a float."""
@@ -298,7 +298,7 @@ class Pad:
     length: float = _PAD["length"]
     springs: int = 2
     separation: float | None = None
-    loss_factor: float = 0.0
+    loss_factor: float = _RAIL["loss_factor"]
     table: PadTable | None = None
     separation_given: bool = field(default=False, init=False, repr=False, compare=False)
 
@@ -476,7 +476,7 @@ class Ballast:
 
     stiffness: float = 5.0e7
     damping: float = 6.0e4
-    loss_factor: float = 0.0
+    loss_factor: float = _RAIL["loss_factor"]
 
     def __post_init__(self):
         """Check the fields."""
