@@ -64,6 +64,12 @@ def test_reciprocity_and_periodicity_hold_anywhere(x, xi, f, shift):
     a = wr.track_receptance(TRACK, [f], load_position=xi, offset=x - xi)
     b = wr.track_receptance(TRACK, [f], load_position=x, offset=xi - x)
     c = wr.track_receptance(TRACK, [f], load_position=xi + shift * 0.65, offset=x - xi)
-    assert np.allclose(a, b, rtol=1e-9, atol=0)
-    assert np.allclose(a, c, rtol=1e-9, atol=0)
+    # Round-off is relative to the terms superposed, of the size of the driving-point
+    # receptance, not to a transfer receptance near one of its zeros: at x = 0, xi = 1.742 m,
+    # 1 Hz the real part crosses zero and |a - b| = 8e-22 m/N is 1.6e-9 of |a| (5e-13 m/N) but
+    # 1e-13 of the driving point (8.4e-9 m/N).  A reciprocity or periodicity error of any size
+    # that matters is far above both.
+    scale = abs(wr.track_receptance(TRACK, [f], load_position=x, offset=0.0)[0])
+    assert np.allclose(a, b, rtol=1e-9, atol=1e-9 * scale)
+    assert np.allclose(a, c, rtol=1e-9, atol=1e-9 * scale)
     assert np.all(np.isfinite(a))
