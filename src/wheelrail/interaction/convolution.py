@@ -229,9 +229,16 @@ def wheel_convolution(force, E, coef_a, coef_b, amp, inv_mass, inst, dt):
     return out
 
 
+# Gauss-Seidel sweeps over the wheelsets' contact equations end when no force changes by more
+# than this fraction of the largest static load (the sweep contracts by about the ratio of the
+# cross weights to the driving-point compliance: 0.3 at 1 cm spacing, 1e-3 at a bogie's 2.5 m).
+SWEEP_TOLERANCE = 1e-12
+MOST_SWEEPS = 200
+
+
 @numba.njit(cache=True)
 def solve_block(lo, hi, rail, wheels, law, drive, states, out):
-    """Solve the contact equations for steps ``lo..hi-1`` (A.15-A.18).
+    """Solve the contact equations for steps ``lo..hi-1`` (A.15-A.18), all wheelsets jointly.
 
     ``rail`` (:class:`RailChannels`), ``wheels`` (:class:`WheelRecursions`), ``law``
     (:class:`~.contact.ContactLaw`) and ``drive`` (:class:`Drive`) are read; ``states``
@@ -239,35 +246,79 @@ def solve_block(lo, hi, rail, wheels, law, drive, states, out):
     (:class:`Histories`) is filled.  The rail history from outside the block is in
     ``out.rail_history``; inside the block it is summed directly.  Step 0 is the static state
     (f = 0); the wheel displacement starts at ``drive.level`` with velocity ``drive.drift``.
+
+    At each step the wheelsets' equations ``b_k + d_k f_k - sum_{j != k} V_kj f_j =
+    C (P0 + f_k)^(2/3)`` are coupled through the lag-0 weights of the cross channels,
+    ``V_kj = Re sum_h phase_h K_c[0]`` (the paper's ``v_kj`` of A.12, kept here); they are
+    solved by Gauss-Seidel sweeps of :func:`~.contact.contact_force` to ``SWEEP_TOLERANCE``.
+    Returns -1, or the first step whose sweeps did not converge in ``MOST_SWEEPS`` (the block
+    stops there).
     """
     force = out.force
     n_ws = force.shape[0]
     n_ch, n_lags = rail.kernels.shape
     dt = wheels.dt
     w_rail = np.empty(n_ws)
+    b = np.empty(n_ws)
+    d = np.empty(n_ws)
+    known = np.empty(n_ws)
+    start = np.empty(n_ws)
+    f = np.empty(n_ws)
+    touch = np.empty(n_ws, dtype=np.bool_)
+    cross = np.zeros((n_ws, n_ws))
+    coupled = False
+    for c in range(n_ch):
+        coupled = coupled or rail.source[c] != rail.target[c]
+    tolerance = SWEEP_TOLERANCE * law.static_load.max()
     for n in range(max(lo, 1), hi):
         for k in range(n_ws):
             w_rail[k] = drive.static[k, n] + out.rail_history[k, n]
         first = max(lo, n - n_lags + 1)
+        cross[:, :] = 0.0
         for c in range(n_ch):
             j = rail.source[c]
+            k = rail.target[c]
+            ph = rail.phase[rail.harmonic[c], n]
             acc = 0.0j
             for i in range(first, n):
                 acc += rail.kernels[c, n - i] * force[j, i]
-            w_rail[rail.target[c]] += (rail.phase[rail.harmonic[c], n] * acc).real
+            w_rail[k] += (ph * acc).real
+            if j != k:
+                cross[k, j] += (ph * rail.kernels[c, 0]).real
         for k in range(n_ws):
-            f_prev = force[k, n - 1]
-            known = wheel_predict(states.modal[k], states.rigid[k], wheels.E[k], wheels.a[k],
-                                  wheels.amp[k], wheels.inv_mass[k], dt, f_prev)
-            start = drive.level[k] + drive.drift[k] * n * dt
-            b = start - known - w_rail[k] + drive.irregularity[k, n]
-            d = -(wheels.instantaneous[k] + rail.instantaneous[k, n])
-            f, touch = contact_force(law, k, b, d, law.static_load[k] + f_prev)
-            wheel_commit(states.modal[k], states.rigid[k], wheels.b[k], dt, f_prev, f)
-            force[k, n] = f
-            out.rail[k, n] = w_rail[k] + rail.instantaneous[k, n] * f
-            out.wheel[k, n] = start - known - wheels.instantaneous[k] * f
-            out.in_contact[k, n] = touch
+            known[k] = wheel_predict(states.modal[k], states.rigid[k], wheels.E[k], wheels.a[k],
+                                     wheels.amp[k], wheels.inv_mass[k], dt, force[k, n - 1])
+            start[k] = drive.level[k] + drive.drift[k] * n * dt
+            b[k] = start[k] - known[k] - w_rail[k] + drive.irregularity[k, n]
+            d[k] = -(wheels.instantaneous[k] + rail.instantaneous[k, n])
+            f[k] = force[k, n - 1]
+        converged = False
+        for _ in range(MOST_SWEEPS):
+            change = 0.0
+            for k in range(n_ws):
+                others = 0.0
+                for j in range(n_ws):
+                    others += cross[k, j] * f[j]
+                fk, touch[k] = contact_force(law, k, b[k] - others, d[k],
+                                             law.static_load[k] + f[k])
+                change = max(change, abs(fk - f[k]))
+                f[k] = fk
+            if not coupled or change <= tolerance:
+                converged = True
+                break
+        if not converged:
+            return n
+        for k in range(n_ws):
+            wheel_commit(states.modal[k], states.rigid[k], wheels.b[k], dt, force[k, n - 1],
+                         f[k])
+            others = 0.0
+            for j in range(n_ws):
+                others += cross[k, j] * f[j]
+            force[k, n] = f[k]
+            out.rail[k, n] = w_rail[k] + others + rail.instantaneous[k, n] * f[k]
+            out.wheel[k, n] = start[k] - known[k] - wheels.instantaneous[k] * f[k]
+            out.in_contact[k, n] = touch[k]
+    return -1
 
 
 def run_steps(rail: RailChannels, wheels: WheelRecursions, law: ContactLaw, drive: Drive,
@@ -285,7 +336,13 @@ def run_steps(rail: RailChannels, wheels: WheelRecursions, law: ContactLaw, driv
     states = WheelStates(modal=np.zeros_like(wheels.E), rigid=np.zeros((shape[0], 2)))
 
     def solve(lo, hi):
-        solve_block(lo, hi, rail, wheels, law, drive, states, out)
+        failed = solve_block(lo, hi, rail, wheels, law, drive, states, out)
+        if failed >= 0:
+            raise RuntimeError(
+                f"the contact equations of the {shape[0]} wheelsets did not converge at step"
+                f" {failed} (t = {failed * wheels.dt:.6g} s) in {MOST_SWEEPS} Gauss-Seidel sweeps:"
+                " the instantaneous rail coupling between wheelsets this close is too strong;"
+                " move the wheelsets further apart (Axle.position) or refine Scenario.dt")
 
     OnlineSchedule(rail, out.force, out.rail_history, leaf).run(solve)
     return out

@@ -12,14 +12,17 @@ For each wheelset ``k`` at step ``t_n = n*dt`` (dynamic force ``f_k = F_k - P_k0
   starts with the velocity ``V_k`` of the point it rests on, the rate of change of the static
   rail deflection minus the irregularity: a wheel at rest on a moving static deflection would
   receive a kick that the paper's run has to wait out;
-* contact (Eqs. 9, A.18): ``w^W_k - w^R_k + z_k = C (P_k0 + f_k)^(2/3)``, or its linearisation.
+* contact (Eqs. 9, A.18): ``w^W_k - w^R_k + z_k = C (P_k0 + f_k)^(2/3)``, or its linearisation,
+  solved for all wheelsets together at each step.
 
 Everything that does not depend on the forces is built beforehand by
 :meth:`System.build <wheelrail.interaction.System.build>`; here the rail's transfer channels are
 chosen for the run's tolerance and the steps are solved.  The instantaneous rail coupling between
-different wheelsets (``v_kj``, ``k != j``, in A.12) is left out as in the paper: a wave cannot
-cross the distance between two axles within one step; its size is recorded in the result's
-attributes (``rail_cross_coupling``).
+different wheelsets (``v_kj``, ``k != j``, in A.12), which the paper leaves out, is kept: the
+wheelsets' contact equations of a step are solved jointly, so wheelsets at any spacing are
+exact (at a few centimetres the coupling is half the driving point's weight, and leaving it
+out gives forces tens of kN wrong).  Its size is recorded in the result's attributes
+(``rail_cross_coupling``), and ``rail_cross_coupling_solved = 1`` says it was solved.
 """
 
 from __future__ import annotations
@@ -73,7 +76,15 @@ def simulate(sc: Scenario | System, *, progress=None, leaf_steps: int = 64,
         scenario as TOML, the package version, ``speed``, ``sleeper_spacing``, ``dt``,
         ``contact``, ``rotating``, ``solver = "time-stepping"`` and the rail truncation
         diagnostics (``rail_memory``, ``rail_memory_cut``, ``rail_channels_kept``,
-        ``rail_channels_total``, ``rail_dropped_bound``, ``rail_cross_coupling``).
+        ``rail_channels_total``, ``rail_dropped_bound``, ``rail_cross_coupling``: the largest
+        instantaneous rail weight between two wheelsets relative to the driving point's,
+        ``rail_cross_coupling_solved``: 1, that coupling is part of each step's solve).
+
+    Raises
+    ------
+    RuntimeError
+        If the wheelsets' joint contact solve of a step does not converge (wheelsets a small
+        fraction of a millimetre apart); the message names the step.
 
     Notes
     -----
@@ -110,7 +121,7 @@ def simulate(sc: Scenario | System, *, progress=None, leaf_steps: int = 64,
         attrs={"rail_memory": weights.memory, "rail_memory_cut": int(weights.cut),
                "rail_channels_kept": kept.kept, "rail_channels_total": kept.total,
                "rail_dropped_bound": kept.dropped_bound,
-               "rail_cross_coupling": kept.cross_coupling},
+               "rail_cross_coupling": kept.cross_coupling, "rail_cross_coupling_solved": 1},
     )
 
 
@@ -120,7 +131,7 @@ class _Kept:
 
     ``dropped_bound``: the bound on the dropped channels' effect relative to the driving point's;
     ``cross_coupling``: the largest instantaneous weight between two wheelsets relative to the
-    driving point's (left out, as in the paper).
+    driving point's (solved with each step's contact equations).
     """
 
     kept: int
