@@ -230,8 +230,10 @@ def wheel_convolution(force, E, coef_a, coef_b, amp, inv_mass, inst, dt):
 
 
 # Gauss-Seidel sweeps over the wheelsets' contact equations end when no force changes by more
-# than this fraction of the largest static load (the sweep contracts by about the ratio of the
-# cross weights to the driving-point compliance: 0.3 at 1 cm spacing, 1e-3 at a bogie's 2.5 m).
+# than this fraction of the largest static load.  A sweep contracts the error by at most
+# sum_j |V_kj| / |d_k| (the Hertz law only flattens the force's response to b_k), below 1 as
+# long as the lag-0 cross weights stay below the driving point's: the paper's track converges
+# in a few sweeps even with two wheelsets 1 um apart.
 SWEEP_TOLERANCE = 1e-12
 MOST_SWEEPS = 200
 

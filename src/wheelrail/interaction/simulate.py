@@ -83,8 +83,9 @@ def simulate(sc: Scenario | System, *, progress=None, leaf_steps: int = 64,
     Raises
     ------
     RuntimeError
-        If the wheelsets' joint contact solve of a step does not converge (wheelsets a small
-        fraction of a millimetre apart); the message names the step.
+        If the wheelsets' joint contact solve of a step does not converge (the instantaneous
+        rail weight between two wheelsets larger than their own; not met on the paper's track
+        even 1 um apart); the message names the step.
 
     Notes
     -----
