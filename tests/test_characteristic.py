@@ -103,3 +103,10 @@ def test_paper_dips_two_wheelsets(paper_wheelset):
     keep = [0, 2, 3, 4, 5]
     np.testing.assert_allclose(found[keep], np.array(PAPER_TWO)[keep], rtol=0.06)
     assert found[1] == pytest.approx(152.0, abs=1.0)
+
+
+@pytest.mark.parametrize("bad", [float("nan"), float("inf"), -1.0])
+def test_a_prominence_that_is_not_a_finite_number_ge_0_is_refused(bad):
+    with pytest.raises(ValueError, match="prominence_db must be a finite number >= 0"):
+        wr.characteristic_frequencies(TRACK, [RIGID], FREQ, speed=SPEED, positions=[0.0],
+                                      prominence_db=bad)

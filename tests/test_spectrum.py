@@ -215,3 +215,17 @@ def test_a_dataset_without_forces_is_refused():
     res = results(tones((1.0, 170.0, 0.0))).drop_vars("static_load")
     with pytest.raises(ValueError, match="missing.*static_load"):
         wr.force_spectrum(res)
+
+
+def test_a_resolution_needing_a_huge_fft_is_refused_before_any_allocation():
+    """1e-9 Hz at 62.5 us would be an FFT of 1.6e13 points (29 TiB of spectrum): refused with the
+    limit and the coarsest resolution it allows, at once."""
+    res = results(tones((1.0, 170.0, 0.0)))
+    with pytest.raises(ValueError, match=r"resolution_hz=1e-09 needs an FFT of 1\.6e\+13 points.*"
+                       r"MAX_FFT_POINTS.*at least 0\.0004768 Hz"):
+        wr.force_spectrum(res, resolution_hz=1e-9)
+
+
+def test_a_results_argument_of_the_wrong_type_is_a_type_error_naming_it():
+    with pytest.raises(TypeError, match=r"res must be a Dataset.*got str"):
+        wr.force_spectrum("x", 0)

@@ -303,3 +303,18 @@ def test_dataset_has_the_results_layout():
     for name in ("contact_force", "rail_displacement", "wheel_displacement", "irregularity"):
         assert ds[name].attrs["units"] in ("N", "m")
         assert np.isfinite(ds[name].values).all()
+
+
+@pytest.mark.parametrize("bays", [10**9, None])
+def test_a_period_too_long_to_sample_is_refused_before_any_allocation(bays):
+    """bays=10**9 would sample 1.6e10 points (130 GB); without any rail irregularity too."""
+    import time
+
+    from wheelrail import limits
+
+    axles = [wr.Axle(RIGID, roughness=[Cosine(0.01e-3, wavelength=27 * L / 130)])]
+    start = time.perf_counter()
+    with limits.override(irregularity_samples=10_000 if bays is None else 20_000_000), \
+            pytest.raises(ValueError, match=r"two rail periods of .* bays.*irregularity_samples"):
+        steady_state(scenario(axles if bays is None else [wr.Axle(RIGID)]), bays=bays)
+    assert time.perf_counter() - start < 1.0

@@ -48,7 +48,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .. import cache
+from .. import cache, limits
 from .._validate import instance
 from ..excitation import Excitation, irregularity
 from ..results import results_dataset
@@ -365,6 +365,15 @@ def _rail_periods(sc: Scenario, bays: int | None) -> dict:
     # Samples at (about) the time stepper's spacing, a whole number per bay so that a shift by
     # whole bays is a whole number of samples.
     per_bay = max(8, math.ceil(L / (sc.speed * sc.dt)))
+    # Two periods of samples here, as many again for one period's Fourier series: bounded before
+    # either is allocated.
+    needed = 2 * max(candidates) * per_bay
+    if needed > limits.current().irregularity_samples:
+        advice = ("give the rail irregularities' true period as bays=N" if bays is None else
+                  "give the rail irregularities' true period in bays (or leave bays out to search"
+                  " for it)")
+        raise limits.exceeded(f"the samples of two rail periods of {max(candidates)} bays"
+                              f" ({per_bay} per bay)", needed, "irregularity_samples", advice)
     end = sc.positions.max() + sc.distance
     span = math.ceil((end - sc.positions.min()) / L - 1e-9) * per_bay
     n_samples = max(span, 2 * max(candidates) * per_bay) + 1

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._validate import finite_array, positive
+from .._validate import finite_array, non_negative, positive
 from ..interaction.contact import hertz_stiffness
 from ..scenario import Scenario
 from ..track.api import track_receptance
@@ -73,7 +73,7 @@ def characteristic_frequencies(
     load_position : float, optional
         Where the first wheelset stands, m from a sleeper; default mid-span.
     prominence_db : float
-        Least depth (dB of the singular value) of a dip to be reported.
+        Least depth (dB of the singular value, finite and >= 0) of a dip to be reported.
 
     Returns
     -------
@@ -82,6 +82,7 @@ def characteristic_frequencies(
     dips_hz : list of float
         Frequencies of its local minima, Hz, ascending.
     """
+    prominence = non_negative("prominence_db", prominence_db, "dB")
     freq = finite_array("freq_hz", freq_hz, "Hz").ravel()
     if freq.size < 3 or np.any(freq <= 0) or np.any(np.diff(freq) <= 0):
         raise ValueError("freq_hz must hold at least 3 increasing frequencies > 0 (Hz)")
@@ -130,7 +131,7 @@ def characteristic_frequencies(
     level = 20.0 * np.log10(sv)
     from scipy.signal import find_peaks  # on first use: scipy.signal is slow to import
 
-    dips, _ = find_peaks(-level, prominence=prominence_db)
+    dips, _ = find_peaks(-level, prominence=prominence)
     return sv, [float(freq[i]) for i in dips]
 
 

@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .._validate import positive
+from .._validate import instance, positive
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -23,6 +23,10 @@ WINDOWS = ("none", "hann", "exponential")
 # Sample positions are a_k + c*t_n in floating point: a sample meant to sit on a sleeper may miss
 # it by rounding; this much of a bay (far below one time step at any speed) counts as on it.
 _ON_SLEEPER = 1e-9
+#: Longest zero-padded FFT :func:`force_spectrum` computes (2**25 points: 0.27 GB of signal and
+#: as much of spectrum), so that a very fine ``resolution_hz`` is refused rather than exhausting
+#: memory; 1 Hz at the finest time step a run may have needs far fewer.
+MAX_FFT_POINTS = 2**25
 
 
 def force_spectrum(
@@ -87,11 +91,16 @@ def force_spectrum(
 
     Raises
     ------
+    TypeError
+        ``res`` is not an xarray Dataset.
     ValueError
         An unknown window, wheelset or sleeper span, a span outside the run ("the run covers
-        sleepers a..b"), a resolution coarser than the span gives, or a dataset without the
-        variables above.
+        sleepers a..b"), a resolution coarser than the span gives or finer than
+        :data:`MAX_FFT_POINTS` allow, or a dataset without the variables above.
     """
+    import xarray as xr
+
+    instance("res", res, xr.Dataset, "the result of wr.simulate(...)")
     if window not in WINDOWS:
         raise ValueError(f"window must be one of {list(WINDOWS)}, got {window!r}")
     resolution = positive("resolution_hz", resolution_hz, "Hz")
@@ -118,6 +127,12 @@ def force_spectrum(
             " choose a longer span or a smaller time step"
         )
     nfft = max(1, round(1.0 / (dt * resolution)))
+    if nfft > MAX_FFT_POINTS:
+        raise ValueError(
+            f"resolution_hz={resolution_hz} needs an FFT of {nfft:.4g} points at dt = {dt:.4g} s,"
+            f" more than the limit of {MAX_FFT_POINTS} (wheelrail.post.spectrum.MAX_FFT_POINTS);"
+            f" ask for a resolution of at least {1.0 / (dt * MAX_FFT_POINTS):.4g} Hz"
+        )
     if nfft < samples:
         raise ValueError(
             f"resolution_hz={resolution_hz} is coarser than the span gives: sleepers"
@@ -147,8 +162,6 @@ def force_spectrum(
     }
     if window == "exponential":
         attrs.update(decay_db=float(decay_db), decay_time=float(decay_time))
-    import xarray as xr
-
     freq = xr.Variable("freq_hz", np.fft.rfftfreq(nfft, dt), {"units": "Hz"})
     return xr.DataArray(
         amplitude, dims="freq_hz", coords={"freq_hz": freq}, name="force_amplitude", attrs=attrs
