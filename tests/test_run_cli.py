@@ -265,3 +265,50 @@ def test_run_without_a_file_runs_the_reports_indentation_case(tmp_path, monkeypa
     assert built[0].to_toml() == cases.indentation().to_toml()
     assert _run("--out", tmp_path / "out", "--speed-kmh", "300").exit_code == 130
     assert built[1].speed == pytest.approx(300 / 3.6)
+
+
+SHORT = f"""
+speed_kmh = 400
+distance = {1.5 * L}
+df_hz = 4.0
+
+[[wheelsets]]
+wheelset = "rigid"
+"""
+
+
+def test_a_run_too_short_for_a_spectrum_keeps_its_results_and_says_so_first(tmp_path):
+    """1.5 bays: fewer than the 2 whole bays a spectrum needs.  Known from the scenario, so a
+    note comes before the run; the results, force.png and summary.json are written, and an
+    earlier run's spectrum.png is removed rather than left to pass for this run's."""
+    path = tmp_path / "short.toml"
+    path.write_text(SHORT)
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "spectrum.png").write_bytes(b"an earlier run's spectrum")
+    result = _run(path, "--out", out)
+    assert result.exit_code == 0, result.output
+    notes = [line for line in result.stderr.splitlines() if line.startswith("note: ")]
+    assert len(notes) == 1 and "no force spectrum" in notes[0] and "distance >=" in notes[0]
+    assert result.stderr.index(notes[0]) < result.stderr.index("time stepping")
+    assert sorted(p.name for p in out.iterdir()) == ["force.png", "results.nc", "summary.json"]
+    with xr.open_dataset(out / "results.nc") as res:
+        expected = wr.simulate(wr.load_scenario(path))
+        np.testing.assert_array_equal(res["contact_force"], expected["contact_force"])
+    numbers = json.loads((out / "summary.json").read_text())
+    assert numbers["wheelsets"][0]["spectrum"] is None
+    assert numbers["wheelsets"][0]["spectral_lines"] == []
+    assert numbers["wheelsets"][0]["peak_force_n"] == float(expected["contact_force"].max())
+
+
+def test_a_spectrum_that_fails_after_the_run_does_not_lose_the_results(small, tmp_path,
+                                                                        monkeypatch):
+    def refuse(sc, res):
+        raise ValueError("the spectrum cannot be taken")
+
+    monkeypatch.setattr(summary, "spectra", refuse)
+    out = tmp_path / "out"
+    result = _run(small, "--out", out, "--quiet")
+    assert result.exit_code == 0, result.output
+    assert "note: no force spectrum (spectrum.png): the spectrum cannot be taken" in result.stderr
+    assert sorted(p.name for p in out.iterdir()) == ["force.png", "results.nc", "summary.json"]

@@ -3,7 +3,9 @@
 ``run`` simulates a scenario file (or, without one, the paper's rail indentation at 400 km/h
 with the rotating flexible wheelset: :func:`wheelrail.report.cases.indentation`) and writes
 ``results.nc``, ``force.png``, ``spectrum.png`` and ``summary.json`` into ``--out``, then prints
-the summary as a table.  Each stage of building the system and of the time stepping shows a
+the summary as a table.  A run too short for a force spectrum (fewer than two whole sleeper bays)
+is known from the scenario: a note says so before the run, which then writes everything but
+``spectrum.png``.  Each stage of building the system and of the time stepping shows a
 spinner saying what it does, then a line saying how long it took and whether its table was
 computed (and cached) or reused from the cache.
 Anything that cannot work ends the command with one line on standard error, in the units it was
@@ -42,6 +44,7 @@ cache_app = typer.Typer(no_args_is_help=True,
                         help="Inspect or empty the on-disk cache of computed tables.")
 app.add_typer(cache_app, name="cache")
 console = Console()
+SPECTRUM_NAME = "spectrum.png"
 
 
 def _show_version(value: bool) -> None:
@@ -132,31 +135,61 @@ def _run(scenario_file: Path | None, out: Path, fmt: str, speed: _Speed | None,
         _fail(str(err))
     plt.switch_backend("Agg")  # files only: no window, whatever the user's default backend
     progress = Console(stderr=True, quiet=quiet)
-    names = results.result_files(fmt) + ["force.png", "spectrum.png", "summary.json"]
+    no_spectrum = _spectrum_refusal(sc)  # from the scenario alone, before any work
     try:
         with _one_line_warnings():
             if speed is not None and speed.deprecated:
                 typer.echo("warning: --speed is deprecated (it means km/h); use --speed-kmh",
                            err=True)
+            if no_spectrum is not None:
+                _note_no_spectrum(no_spectrum)
             res = _simulate(sc, progress)
+            spectra = None
+            if no_spectrum is None:
+                try:
+                    spectra = summary.spectra(sc, res)
+                except ValueError as err:  # the results are kept all the same
+                    _note_no_spectrum(str(err))
+            names = results.result_files(fmt) + ["force.png"] + (
+                [SPECTRUM_NAME] if spectra is not None else []) + ["summary.json"]
             with progress.status("force spectra, summary and figures"), \
                     results.staged([out / name for name in names]) as temporaries:
                 staged = dict(zip(names, temporaries, strict=True))
-                spectra = summary.spectra(sc, res)
                 numbers = summary.summary(res, spectra)
                 for name in results.result_files(fmt):
                     results.WRITERS[name](res, staged[name])
                 impact = summary.spectrum_settings(sc)["window"] == "exponential"
                 plots.plot_force(res, staged["force.png"], impact=impact)
-                plots.plot_spectrum(spectra, res, staged["spectrum.png"],
-                                    f_max_hz=min(2500.0, sc.f_max_hz))
+                if spectra is not None:
+                    plots.plot_spectrum(spectra, res, staged[SPECTRUM_NAME],
+                                        f_max_hz=min(2500.0, sc.f_max_hz))
                 results.write_json(numbers, staged["summary.json"])
+            if spectra is None:  # an earlier run's spectrum would pass for this one's
+                (out / SPECTRUM_NAME).unlink(missing_ok=True)
     except ValueError as err:
         _fail(str(err))
     except OSError as err:
         _fail(f"--out {out}: cannot write the results ({err.strerror or err})")
     if not quiet:
         _print_summary(numbers, out, names)
+
+
+def _spectrum_refusal(sc) -> str | None:
+    """Why the run will have no force spectrum (too few whole sleeper bays), or ``None``."""
+    from .post import summary
+
+    resolution = summary.spectrum_settings(sc)["resolution_hz"]
+    try:
+        for k in range(len(sc.wheelsets)):
+            summary.spectrum_span(sc, k, resolution)
+    except ValueError as err:
+        return str(err)
+    return None
+
+
+def _note_no_spectrum(reason: str) -> None:
+    typer.echo(f"note: no force spectrum ({SPECTRUM_NAME}): {' '.join(reason.split())}; the"
+               " results, force.png and summary.json are written all the same", err=True)
 
 
 def _scenario(scenario_file: Path | None, speed: _Speed | None):

@@ -89,17 +89,19 @@ def spectra(sc: Scenario, res: xr.Dataset) -> list[xr.DataArray]:
     ]
 
 
-def summary(res: xr.Dataset, spectra: list[xr.DataArray]) -> dict:
+def summary(res: xr.Dataset, spectra: list[xr.DataArray] | None) -> dict:
     """Collect the key numbers of a run, per wheelset, as plain data (JSON-able).
 
     Per wheelset: the peak and the minimum contact force (N) and where they occur (m along the
     track), how far the wheel ran without contact (m: samples out of contact times ``speed*dt``)
     and where it first lost contact (m, ``None`` if it never did), and the strongest lines of the
     force spectrum (Hz, N and dB re 1 N; the span and window of the spectrum with them).
+    ``spectra=None`` (a run too short for one): ``spectrum`` is ``None``, no ``spectral_lines``.
     """
     step = float(res.attrs["speed"]) * float(res.attrs["dt"])
     wheelsets = []
-    for k, spectrum in enumerate(spectra):
+    for k in range(res.sizes["wheelset"]):
+        spectrum = None if spectra is None else spectra[k]
         one = res.isel(wheelset=k)
         force = np.asarray(one["contact_force"], dtype=float)
         position = np.asarray(one["position"], dtype=float)
@@ -113,12 +115,12 @@ def summary(res: xr.Dataset, spectra: list[xr.DataArray]) -> dict:
             "min_force_position_m": float(position[force.argmin()]),
             "contact_loss_m": float(lost.sum() * step),
             "first_contact_loss_position_m": float(position[lost.argmax()]) if lost.any() else None,
-            "spectrum": {
+            "spectrum": None if spectrum is None else {
                 "window": spectrum.attrs["window"],
                 "resolution_hz": float(spectrum.attrs["resolution_hz"]),
                 "sleepers": [int(s) for s in spectrum.attrs["sleepers"]],
             },
-            "spectral_lines": dominant_lines(spectrum),
+            "spectral_lines": [] if spectrum is None else dominant_lines(spectrum),
         })
     return {
         "wheelrail_version": res.attrs["wheelrail_version"],
