@@ -4,6 +4,7 @@ The sweeps are tiny (rigid wheelset, a coarse rail Green's function and a few sl
 run takes a fraction of a second and most of the time goes to starting the clusters.
 """
 
+import contextlib
 import copy
 import itertools
 import sys
@@ -16,7 +17,7 @@ import tomli_w
 import xarray as xr
 
 import wheelrail as wr
-from wheelrail.sweep import run_sweep
+from wheelrail.sweep import ClusterStartError, SweepRunFailed, run_sweep
 
 distributed = pytest.importorskip("dask.distributed")
 
@@ -239,10 +240,104 @@ def test_example_sweep_groups_its_runs_by_speed():
 
 def test_a_failing_run_names_its_swept_values(tmp_path, cluster):
     # a 0.35 mm dip is deeper than the static compression: the linear contact run is refused on
-    # its worker, and the error comes back saying which combination it was
+    # its worker, the warning says which combination it was, and the other run is kept
     path = write_sweep(tmp_path, speed_kmh=[300], contact=["hertz", "linear"],
                        **{DEPTH_KEY: [0.35e-3]})
-    with pytest.raises(ValueError, match=r"sweep run speed_kmh = 300\.0, contact = 'linear', "
-                                         r".*depth = 0\.00035: .* use Scenario.contact = 'hertz'"):
-        run_sweep(path, scheduler=cluster.scheduler_address, out=tmp_path / "out")
-    assert not list((tmp_path / "out").iterdir())  # no results file for a sweep that failed
+    with pytest.warns(SweepRunFailed, match=r"sweep run speed_kmh = 300\.0, contact = 'linear', "
+                      r".*depth = 0\.00035: .* use Scenario.contact = 'hertz'"):
+        ds = run_sweep(path, scheduler=cluster.scheduler_address, out=tmp_path / "out")
+    one = ds.sel(speed_kmh=300.0, **{DEPTH_KEY: 0.35e-3})
+    assert one.status.values.tolist() == ["ok", "failed"]
+    assert one.message.sel(contact="hertz").item() == ""
+    assert "use Scenario.contact = 'hertz'" in one.message.sel(contact="linear").item()
+    assert np.isnan(one.peak_force.sel(contact="linear")).all()
+    assert np.isfinite(one.peak_force.sel(contact="hertz")).all()
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["peak_force.png", "sweep.nc"]
+    with xr.open_dataset(tmp_path / "out" / "sweep.nc", engine="h5netcdf") as saved:
+        xr.testing.assert_identical(saved.load(), ds)
+
+
+def _sweep_cli(*args):
+    from typer.testing import CliRunner
+
+    from wheelrail.cli import app
+
+    return CliRunner().invoke(app, ["sweep", *map(str, args)])
+
+
+def test_the_command_keeps_every_finished_run_and_reports_each_failed_one(tmp_path, cluster):
+    """Speed x depth with linear contact: the deepest dip (0.35 mm, deeper than the 79 um static
+    compression) is refused inside each of its runs, after the scenario checks passed."""
+    path = write_sweep(tmp_path, speed_kmh=SPEEDS, contact=["linear"],
+                       **{DEPTH_KEY: [0.04e-3, 0.35e-3]})
+    out = tmp_path / "out"
+    result = _sweep_cli(path, "--scheduler", cluster.scheduler_address, "--out", out)
+    assert result.exit_code == 0, result.output
+    assert "Traceback" not in result.output
+    failed = [line for line in result.stderr.splitlines() if line.startswith("warning: ")]
+    assert len(failed) == len(SPEEDS), result.stderr
+    assert all("depth = 0.00035: " in line and "um deep" in line for line in failed)
+    assert "2 of 4 runs failed" in result.stdout
+    with xr.open_dataset(out / "sweep.nc", engine="h5netcdf") as ds:
+        status = ds.status.sel(contact="linear")
+        assert (status.sel(**{DEPTH_KEY: 0.04e-3}) == "ok").all()
+        assert (status.sel(**{DEPTH_KEY: 0.35e-3}) == "failed").all()
+        assert np.isfinite(ds.peak_force.sel(**{DEPTH_KEY: 0.04e-3})).all()
+        assert np.isnan(ds.peak_force.sel(**{DEPTH_KEY: 0.35e-3})).all()
+
+    # every run failed: one error line after the per-run ones, exit status 2, the file written
+    path = write_sweep(tmp_path, speed_kmh=SPEEDS, contact=["linear"], **{DEPTH_KEY: [0.35e-3]})
+    result = _sweep_cli(path, "--scheduler", cluster.scheduler_address, "--out", out)
+    assert result.exit_code == 2 and "Traceback" not in result.output
+    errors = [line for line in result.stderr.splitlines() if line.startswith("error: ")]
+    assert errors == [result.stderr.strip().splitlines()[-1]]
+    assert "all 2 runs of the sweep failed" in errors[0]
+    with xr.open_dataset(out / "sweep.nc", engine="h5netcdf") as ds:
+        assert (ds.status == "failed").all()
+
+
+def test_a_combination_refused_by_its_scenario_stops_the_sweep_before_the_cluster_starts(
+        tmp_path, monkeypatch):
+    def no_cluster(*args, **kwargs):
+        raise AssertionError("the cluster was started")
+
+    monkeypatch.setattr(distributed, "LocalCluster", no_cluster)
+    path = write_sweep(tmp_path, speed_kmh=[300, 400], **{DEPTH_KEY: [0.1e-3, -1e-4]})
+    result = _sweep_cli(path, "--out", tmp_path / "out")
+    assert result.exit_code == 2, result.output
+    assert "depth = -0.0001 makes an invalid scenario" in result.stderr
+
+
+class _FlakyCluster:
+    """Stands in for LocalCluster: fails ``failures`` times as a dying Nanny does, then hands
+    out the test cluster's address (a Client connects to it as to a new cluster)."""
+
+    def __init__(self, failures, address):
+        self.failures, self.address, self.calls = failures, address, 0
+
+    def __call__(self, **options):
+        self.calls += 1
+        if self.calls <= self.failures:
+            raise RuntimeError("Nanny failed to start.")
+        return contextlib.nullcontext(self.address)
+
+
+def test_a_cluster_that_fails_to_start_once_is_started_again(tmp_path, cluster, monkeypatch):
+    flaky = _FlakyCluster(1, cluster.scheduler_address)
+    monkeypatch.setattr(distributed, "LocalCluster", flaky)
+    ds = run_sweep(write_sweep(tmp_path, speed_kmh=[300]))
+    assert flaky.calls == 2 and (ds.status == "ok").all()
+
+
+def test_a_cluster_that_fails_to_start_twice_ends_in_one_line(tmp_path, monkeypatch):
+    flaky = _FlakyCluster(2, "")
+    monkeypatch.setattr(distributed, "LocalCluster", flaky)
+    result = _sweep_cli(write_sweep(tmp_path, speed_kmh=[300]), "--out", tmp_path / "out")
+    assert flaky.calls == 2
+    assert result.exit_code == 2 and "Traceback" not in result.output, result.output
+    assert result.stderr.strip().splitlines() == [
+        line for line in result.stderr.strip().splitlines() if line.startswith("error: ")]
+    assert "failed to start 2 times (RuntimeError: Nanny failed to start.)" in result.stderr
+    monkeypatch.setattr(distributed, "LocalCluster", _FlakyCluster(2, ""))
+    with pytest.raises(ClusterStartError, match="--scheduler"):
+        run_sweep(write_sweep(tmp_path, speed_kmh=[300]))

@@ -283,23 +283,36 @@ def sweep(
     ] = None,
     out: Annotated[Path, typer.Option("--out", help="output folder")] = Path("wheelrail-sweep"),
 ) -> None:
-    """Run a parameter study on Dask: sweep.nc and peak_force.png, one row per combination."""
+    """Run a parameter study on Dask: sweep.nc and peak_force.png, one row per combination.
+
+    A run that fails is reported in one line and marked in sweep.nc (NaN, status "failed" and
+    its message); the others are kept.  Exit status 2 only when every run failed.
+    """
     from rich.progress import Progress
 
-    from .sweep import RESULTS_NAME, run_sweep
+    from .sweep import FAILED, RESULTS_NAME, ClusterStartError, run_sweep
 
     _check_writable(out)
     try:
         with _one_line_warnings(), Progress(console=Console(stderr=True), transient=True) as bar:
             task = bar.add_task("simulations", total=None)
-            run_sweep(sweep_file, scheduler=scheduler, out=out,
-                      progress=lambda done, total: bar.update(task, completed=done, total=total))
-    except ValueError as err:
+            ds = run_sweep(sweep_file, scheduler=scheduler, out=out,
+                           progress=lambda done, total: bar.update(task, completed=done,
+                                                                   total=total))
+    except (ValueError, ClusterStartError) as err:
         _fail(str(err))
     except KeyboardInterrupt:
         typer.echo(f"error: interrupted; nothing was written to {out}", err=True)
         raise typer.Exit(code=130) from None
-    console.print(f"wrote {out / RESULTS_NAME}")
+    failed, total = int((ds["status"] == FAILED).sum()), ds["status"].size
+    if failed == total:
+        _fail(f"all {total} runs of the sweep failed (each reported above); {out / RESULTS_NAME}"
+              " holds their messages")
+    if failed:
+        console.print(f"wrote {out / RESULTS_NAME}: {failed} of {total} runs failed (status"
+                      " 'failed', NaN results, and their message in the file)", soft_wrap=True)
+    else:
+        console.print(f"wrote {out / RESULTS_NAME}")
 
 
 @cache_app.command("info")

@@ -24,6 +24,12 @@ task per speed that the single runs wait on, keeps a table on the worker that bu
 whose workers do not share a cache folder still builds each table once, two workers never build the
 same one, and a worker holds one table at a time. The price is that there is no more parallelism
 than there are groups, which a speed study (more speeds than workers) does not notice.
+
+Every combination's scenario is built (and so checked) before the cluster starts; a run that is
+refused on its worker (e.g. an irregularity deeper than the static compression under linear
+contact, which only the built system can tell) does not stop the others: its results are NaN, its
+``status`` is ``"failed"`` with the reason in ``message``, and :func:`run_sweep` warns once per
+failed run.
 """
 
 from __future__ import annotations
@@ -36,6 +42,7 @@ import math
 import os
 import secrets
 import tomllib
+import warnings
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -54,7 +61,7 @@ from .track import rail_table_key
 from .units import kmh_to_ms
 from .wheelset import Wheelset
 
-__all__ = ["plot_peak_force", "run_sweep"]
+__all__ = ["ClusterStartError", "SweepRunFailed", "plot_peak_force", "run_sweep"]
 
 SPEED_KEY = "speed_kmh"
 #: File names written into ``out``.
@@ -62,7 +69,19 @@ RESULTS_NAME = "sweep.nc"
 PLOT_NAME = "peak_force.png"
 #: Seconds to wait for an existing scheduler before giving up.
 CONNECT_TIMEOUT_S = 10
+#: Attempts at starting the local cluster: a worker that dies while it starts is tried again once.
+CLUSTER_STARTS = 2
 _SUMMARIES = ("peak_force", "min_force", "contact_loss_distance")
+#: A run's ``status`` in the dataset.
+OK, FAILED = "ok", "failed"
+
+
+class ClusterStartError(RuntimeError):
+    """The local Dask cluster did not start (after :data:`CLUSTER_STARTS` attempts)."""
+
+
+class SweepRunFailed(RuntimeWarning):
+    """One run of a sweep was refused or failed; the others went on (see its ``message``)."""
 
 
 @dataclass(frozen=True)
@@ -121,14 +140,22 @@ def run_sweep(
         in the file's order, and ``wheelset``; each swept key is a coordinate.  Variables
         ``peak_force`` and ``min_force`` (N, the largest and smallest contact force of the run),
         ``contact_loss_distance`` (m, the distance travelled with the wheel off the rail, summed
-        over every separation).  Attributes: the sweep as TOML (``sweep``) and
-        ``wheelrail_version``.
+        over every separation), NaN for a run that failed; ``status`` (``"ok"`` or ``"failed"``)
+        and ``message`` (why it failed, ``""`` if it did not) per combination.  Attributes: the
+        sweep as TOML (``sweep``) and ``wheelrail_version``.
 
     Raises
     ------
     ValueError
         A bad sweep file (naming the key), a scenario it makes that is not valid (naming the
-        swept values), a run that fails, or a scheduler that cannot be reached.
+        swept values), or a scheduler that cannot be reached: all before any run starts.
+    ClusterStartError
+        The local cluster failed to start twice (a worker that died while starting).
+
+    Warns
+    -----
+    SweepRunFailed
+        Once per run that failed, naming its swept values and the reason; the others are kept.
 
     Notes
     -----
@@ -142,25 +169,35 @@ def run_sweep(
         pyplot()  # fails now, not after the runs, if matplotlib is missing
     n_workers = _workers(n_workers) if scheduler is None else n_workers
     total = len(plan.runs)
-    summaries = np.empty((total, len(_SUMMARIES), plan.n_wheelsets))
+    summaries = np.full((total, len(_SUMMARIES), plan.n_wheelsets), np.nan)
+    messages = [""] * total
     if progress is not None:
         progress(0, total)
     with _client(scheduler, n_workers) as client:
         from dask.distributed import as_completed
 
         futures = {
-            client.submit(_run_group, [plan.runs[i] for i in members],
-                          [plan.labels[i] for i in members], pure=False): members
+            client.submit(_run_group, [plan.runs[i] for i in members], pure=False): members
             for members in plan.groups
         }
         done = 0
         for future in as_completed(futures):
             members = futures[future]
-            summaries[members] = future.result()
+            try:
+                outcomes = future.result()
+            except Exception as err:  # the task itself was lost (e.g. its worker died)
+                outcomes = [_failure(err)] * len(members)
+            for i, (summary, message) in zip(members, outcomes, strict=True):
+                if message:
+                    messages[i] = message
+                    warnings.warn(f"sweep run {plan.labels[i]}: {message}", SweepRunFailed,
+                                  stacklevel=2)
+                else:
+                    summaries[i] = summary
             done += len(members)
             if progress is not None:
                 progress(done, total)
-    ds = _dataset(plan, summaries)
+    ds = _dataset(plan, summaries, messages)
     if folder is not None:
         _write(ds, folder)
     return ds
@@ -202,18 +239,20 @@ def plot_peak_force(ds: xr.Dataset, ax=None):
     return ax.figure
 
 
-def _run_group(runs: Sequence[dict], labels: Sequence[str]) -> list[np.ndarray]:
-    """Worker side: run scenarios that share their Green's functions; summary ``(3, M)`` each.
+def _run_group(runs: Sequence[dict]) -> list[tuple[np.ndarray | None, str]]:
+    """Worker side: run scenarios that share their Green's functions.
 
-    The rail's table comes back from the disk cache after the first run.  A wheelset keeps its
-    model and its poles at each speed in memory, so every run is given the one instance of each
-    distinct wheelset: its Green's functions are formed once for the group, not once per run.
+    Each run gives its summary ``(3, M)`` and ``""``, or ``None`` and why it failed: a run that
+    fails does not stop the group.  The rail's table comes back from the disk cache after the
+    first run.  A wheelset keeps its model and its poles at each speed in memory, so every run is
+    given the one instance of each distinct wheelset: its Green's functions are formed once for
+    the group, not once per run.
     """
     from .interaction import simulate
 
-    out = []
+    out: list[tuple[np.ndarray | None, str]] = []
     wheelsets: dict[str, Wheelset] = {}
-    for data, label in zip(runs, labels, strict=True):
+    for data in runs:
         sc = Scenario.from_dict(data)
         axles = [replace(ax, wheelset=wheelsets.setdefault(
             json.dumps(ax.wheelset.to_dict(), sort_keys=True), ax.wheelset))
@@ -221,12 +260,20 @@ def _run_group(runs: Sequence[dict], labels: Sequence[str]) -> list[np.ndarray]:
         sc = replace(sc, wheelsets=tuple(axles))
         try:
             ds = simulate(sc)
-        except ValueError as err:
-            raise ValueError(f"sweep run {label}: {err}") from err
+        except Exception as err:  # reported with the run; the group goes on
+            out.append(_failure(err))
+            continue
         force = ds["contact_force"].values
         off = (~ds["in_contact"].values).sum(axis=1)
-        out.append(np.stack([force.max(axis=1), force.min(axis=1), off * sc.speed * sc.dt]))
+        out.append((np.stack([force.max(axis=1), force.min(axis=1), off * sc.speed * sc.dt]),
+                    ""))
     return out
+
+
+def _failure(err: Exception) -> tuple[None, str]:
+    """Return a failed run's outcome: a refusal (``ValueError``) by its message, else typed."""
+    text = " ".join(str(err).split()) or "(no message)"
+    return None, text if isinstance(err, ValueError) else f"{type(err).__name__}: {text}"
 
 
 @contextlib.contextmanager
@@ -238,9 +285,7 @@ def _client(scheduler: str | None, n_workers: int):
             "running a sweep needs Dask distributed: pip install 'wheelrail[sweep]'"
         ) from err
     if scheduler is None:
-        with LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
-                          host="127.0.0.1", dashboard_address="127.0.0.1:0") as cluster, \
-                Client(cluster) as client:
+        with _local_cluster(LocalCluster, n_workers) as cluster, Client(cluster) as client:
             yield client
         return
     if not isinstance(scheduler, str) or not scheduler.strip():
@@ -257,6 +302,22 @@ def _client(scheduler: str | None, n_workers: int):
         ) from err
     with client:
         yield client
+
+
+def _local_cluster(local_cluster, n_workers: int):
+    """Start a local cluster, once more if the first start fails (a worker that died starting)."""
+    error: Exception | None = None
+    for _ in range(CLUSTER_STARTS):
+        try:
+            return local_cluster(n_workers=n_workers, threads_per_worker=1, processes=True,
+                                 host="127.0.0.1", dashboard_address="127.0.0.1:0")
+        except (RuntimeError, OSError, TimeoutError) as err:
+            error = err
+    raise ClusterStartError(
+        f"the local Dask cluster of {n_workers} worker(s) failed to start {CLUSTER_STARTS} times"
+        f" ({type(error).__name__}: {error}); check the memory and processes free on this"
+        " machine, or start a Dask scheduler yourself and give its address (--scheduler)"
+    ) from error
 
 
 def _plan(path_or_spec) -> _Plan:
@@ -411,7 +472,7 @@ def _set(data: dict, key: str, value, where: str) -> None:
             raise ValueError(f"{where}: {here} is a value ({node!r}), not a table or list")
 
 
-def _dataset(plan: _Plan, summaries: np.ndarray) -> xr.Dataset:
+def _dataset(plan: _Plan, summaries: np.ndarray, messages: Sequence[str]) -> xr.Dataset:
     dims = plan.dims + ["wheelset"]
     shape = plan.shape + (plan.n_wheelsets,)
     coords: dict[str, Any] = {key: (key, values) for key, values in plan.values.items()}
@@ -428,6 +489,11 @@ def _dataset(plan: _Plan, summaries: np.ndarray) -> xr.Dataset:
                {"units": meta[name][0], "long_name": meta[name][1]})
         for k, name in enumerate(_SUMMARIES)
     }
+    data["status"] = (plan.dims, np.array([FAILED if m else OK for m in messages],
+                                          dtype=object).reshape(plan.shape),
+                      {"long_name": "whether the run finished ('ok') or failed ('failed')"})
+    data["message"] = (plan.dims, np.array(list(messages), dtype=object).reshape(plan.shape),
+                       {"long_name": "why the run failed ('' if it did not)"})
     ds = xr.Dataset(data, coords=coords,
                     attrs={"sweep": plan.source, "wheelrail_version": __version__})
     ds[SPEED_KEY].attrs.update(units="km/h", long_name="train speed")
