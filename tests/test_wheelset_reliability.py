@@ -162,3 +162,40 @@ def test_mass_check_needs_data_below_the_first_resonance(tmp_path):
     write_csv(path, grid, _measured(grid))
     with pytest.raises(ValueError, match="no data below"):
         wr.Wheelset.from_measured(path, MASS, RADIUS)
+
+
+# A 552.6 kg rigid half wheelset with three strong modes: below half the first resonance their
+# tails add up to 26-28 % of the rigid line, more than the 20 % a mass may be off.
+HALF_MASS = 552.6
+STRONG = [(100.0, 2e-3, 0.66 / HALF_MASS), (330.0, 2e-3, 1.75 / HALF_MASS),
+          (800.0, 2e-3, 5.85 / HALF_MASS)]
+
+
+def _strong_frf(tmp_path):
+    grid = np.arange(40.0, 2000.0, 0.5)
+    q = -1 / (HALF_MASS * (2 * np.pi * grid) ** 2) + ModeTable.from_rows(STRONG).receptance(grid)
+    low = grid < 50.0
+    tails = ModeTable.from_rows(STRONG).receptance(grid[low]).real * HALF_MASS * (
+        2 * np.pi * grid[low]) ** 2
+    assert tails.max() == pytest.approx(0.28, abs=0.005)  # the case of the report
+    path = tmp_path / "frf.csv"
+    write_csv(path, grid, q)
+    return path, grid[low], q[low]
+
+
+def test_strong_modes_are_not_mistaken_for_a_wrong_mass(tmp_path):
+    from wheelrail.wheelset.measured import implied_half_mass
+
+    path, low, q = _strong_frf(tmp_path)
+    ws = wr.Wheelset.from_measured(path, 2 * HALF_MASS, RADIUS)
+    np.testing.assert_allclose(ws.contact_modes.f_hz, [r[0] for r in STRONG], rtol=1e-4)
+    assert implied_half_mass(low, q, ws.contact_modes) == pytest.approx(HALF_MASS, rel=0.01)
+
+
+@pytest.mark.parametrize("factor", [0.1, 1.3, 10.0])
+def test_with_strong_modes_a_wrong_mass_is_still_refused_by_name(tmp_path, factor):
+    path, _, _ = _strong_frf(tmp_path)
+    with pytest.raises(ValueError, match=r"implies a wheelset mass of .* not the declared") as err:
+        wr.Wheelset.from_measured(path, 2 * HALF_MASS * factor, RADIUS)
+    implied = float(re.search(r"mass of ([\d.]+) kg", str(err.value)).group(1))
+    assert implied == pytest.approx(2 * HALF_MASS, rel=0.01)

@@ -12,7 +12,7 @@ cannot:
   dividing by ``i omega`` and ``-omega^2``.
 
 :func:`measured_modes` turns such a file into the mode table of a wheelset, after checking that
-its low-frequency part is the rigid body of the declared mass.
+its low-frequency part, less the identified modes, is the rigid body of the declared mass.
 """
 
 from __future__ import annotations
@@ -29,8 +29,8 @@ from .modal import ModeTable, rigid_receptance
 #: Fewest points accepted: below this no band of a lightly damped wheelset can be fitted.
 MIN_POINTS = 16
 #: Largest accepted relative difference between the mass implied by the low-frequency receptance
-#: and the declared one.  The elastic modes add a small compliance below the first resonance
-#: (about 2 % of the rigid-body line at a third of it), a wrong mass or unit a factor.
+#: (less the identified modes) and the declared one: a wrong mass or unit is a factor off, the
+#: misfit of the identified modes a few per cent at most.
 MASS_TOLERANCE = 0.2
 
 # UFF58 record 9 field 1: the physical quantity of the ordinate (response) over force.
@@ -276,11 +276,16 @@ def measured_modes(
 
 
 def check_rigid_mass(frf: MeasuredReceptance, half_mass: float, modes: ModeTable) -> None:
-    """Check that the receptance below the first resonance is the rigid body of ``half_mass``.
+    """Check that the receptance less its identified modes is the rigid body of ``half_mass``.
 
     Below half the lowest identified resonance (all the data if none) a free wheelset's total
-    receptance is ``-1/(m_w Omega^2)`` plus a small elastic compliance, so the mass it implies,
-    ``-1/(Re Q Omega^2)``, must match ``half_mass`` within :data:`MASS_TOLERANCE`.
+    receptance is the rigid line ``-1/(m_w Omega^2)`` plus the low-frequency tails of its modes.
+    Strong modes make those tails large (a quarter of the rigid line and more), so the tails of
+    the identified modes (Eq. 2) are taken off first and the mass the remainder implies,
+    ``-1/(Re(Q - Q_2) Omega^2)``, must match ``half_mass`` within :data:`MASS_TOLERANCE`.  The
+    modes are identified from ``Q`` less the declared rigid line, which a wrong mass shifts by a
+    real ``1/Omega^2`` term; their poles and their Eq. (5) participation factors (from
+    ``Im Q_2``) do not take it up, so a wrong mass still shows, by the mass the data imply.
 
     Raises
     ------
@@ -295,14 +300,26 @@ def check_rigid_mass(frf: MeasuredReceptance, half_mass: float, modes: ModeTable
             f"{frf.source}: no data below {f_low:.4g} Hz (half the first resonance) to check the "
             "declared mass against the rigid-body line; include lower frequencies"
         )
-    omega = 2 * np.pi * frf.freq_hz[sel]
-    implied = float(np.median(-1.0 / (frf.values[sel].real * omega**2)))
+    implied = implied_half_mass(frf.freq_hz[sel], frf.values[sel], modes)
     if not (implied > 0 and abs(implied / half_mass - 1.0) <= MASS_TOLERANCE):
         raise ValueError(
-            f"{frf.source}: the receptance below {frf.freq_hz[sel][-1]:.4g} Hz implies a "
-            f"wheelset mass of {2 * implied:.6g} kg, not the declared {2 * half_mass:.6g} kg; "
-            "check the mass and the units of the FRF (m/N)"
+            f"{frf.source}: the receptance below {frf.freq_hz[sel][-1]:.4g} Hz, less its"
+            f" {len(modes)} identified mode(s), implies a wheelset mass of {2 * implied:.6g} kg,"
+            f" not the declared {2 * half_mass:.6g} kg; check the mass and the units of the FRF"
+            " (m/N)"
         )
+
+
+def implied_half_mass(freq_hz, values, modes: ModeTable) -> float:
+    """Return the half-wheelset mass ``m_w`` (kg) that a receptance less ``modes`` implies.
+
+    The median over ``freq_hz`` (Hz) of ``-1/(Re(Q - Q_2) Omega^2)``, ``Q`` the receptance
+    ``values`` (m/N) and ``Q_2`` the modes' Eq. (2) receptance: a rigid body plus exactly those
+    modes gives its mass at every frequency.
+    """
+    freq = np.asarray(freq_hz, dtype=float)
+    rigid_part = np.asarray(values, dtype=complex) - modes.receptance(freq)
+    return float(np.median(-1.0 / (rigid_part.real * (2 * np.pi * freq) ** 2)))
 
 
 def _is_numeric(row) -> bool:
