@@ -267,14 +267,9 @@ def test_run_without_a_file_runs_the_reports_indentation_case(tmp_path, monkeypa
     assert built[1].speed == pytest.approx(300 / 3.6)
 
 
-SHORT = f"""
-speed_kmh = 400
-distance = {1.5 * L}
-df_hz = 4.0
-
-[[wheelsets]]
-wheelset = "rigid"
-"""
+# SMALL over 1.5 bays, with a smooth wheel and rail
+SHORT = "\n".join(line for line in SMALL.splitlines() if not line.startswith("roughness")
+                  ).replace(f"distance = {12 * L}", f"distance = {1.5 * L}")
 
 
 def test_a_run_too_short_for_a_spectrum_keeps_its_results_and_says_so_first(tmp_path):
@@ -283,6 +278,7 @@ def test_a_run_too_short_for_a_spectrum_keeps_its_results_and_says_so_first(tmp_
     earlier run's spectrum.png is removed rather than left to pass for this run's."""
     path = tmp_path / "short.toml"
     path.write_text(SHORT)
+    assert wr.load_scenario(path).distance == 1.5 * L
     out = tmp_path / "out"
     out.mkdir()
     (out / "spectrum.png").write_bytes(b"an earlier run's spectrum")

@@ -307,7 +307,8 @@ def test_dataset_has_the_results_layout():
 
 @pytest.mark.parametrize("bays", [10**9, None])
 def test_a_period_too_long_to_sample_is_refused_before_any_allocation(bays):
-    """bays=10**9 would sample 1.6e10 points (130 GB); without any rail irregularity too."""
+    """bays=10**9 would sample 3.8e11 points (3 TB) at 188 per bay, even without a rail
+    irregularity; the default search is bounded the same way."""
     import time
 
     from wheelrail import limits
