@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import copy
 import difflib
+import math
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, fields
 
@@ -152,10 +153,13 @@ class Scenario(TomlForm):
     rotating : bool
         True: the wheelset Green's functions at the running speed (rotating). False: the same
         wheelset translating without rotation (the paper's comparison).
-    f_max_hz, df_hz, harmonics : float, float, int
+    f_max_hz, df_hz, harmonics : float, float or None, int
         Resolution of the rail's moving Green's function: highest frequency (Hz), frequency step
         (Hz; the rail's memory is held for ``1/(2*df_hz)`` s) and the load-position harmonics
-        ``j = -harmonics..harmonics``.
+        ``j = -harmonics..harmonics``.  ``df_hz = None`` (the default): the step is chosen, 0.5 Hz
+        wherever the rail's response has decayed within 1 s, finer on lightly damped tracks
+        (point pads); the results record the step used and why.  A step given explicitly is
+        used as given, and refused if the response has not decayed within it.
     rail_memory : float or None
         How long the rail remembers a force, s: the rail's Green's function is cut there with a
         short ``cos^2`` fade (over its last fifth).  ``None``: the longest the Green's function
@@ -172,7 +176,7 @@ class Scenario(TomlForm):
     contact: str = "hertz"
     rotating: bool = True
     f_max_hz: float = 4000.0
-    df_hz: float = 0.5
+    df_hz: float | None = None
     harmonics: int = 15
     rail_memory: float | None = None
 
@@ -180,7 +184,7 @@ class Scenario(TomlForm):
     def __init__(self, track: Track, speed: float | None = None, distance: float | None = None,
                  wheelsets: Iterable[Axle] | None = None, dt: float = dt,
                  contact: str = contact, rotating: bool = rotating, f_max_hz: float = f_max_hz,
-                 df_hz: float = df_hz, harmonics: int = harmonics,
+                 df_hz: float | None = df_hz, harmonics: int = harmonics,
                  rail_memory: float | None = rail_memory, *, speed_kmh: float | None = None):
         set_ = object.__setattr__
         set_(self, "track", instance("Scenario.track", track, Track, "wr.Track.paper()"))
@@ -191,7 +195,7 @@ class Scenario(TomlForm):
         set_(self, "wheelsets", _axles(wheelsets))
         set_(self, "dt", positive("Scenario.dt", dt, "s"))
         set_(self, "f_max_hz", positive("Scenario.f_max_hz", f_max_hz, "Hz"))
-        set_(self, "df_hz", positive("Scenario.df_hz", df_hz, "Hz"))
+        set_(self, "df_hz", None if df_hz is None else positive("Scenario.df_hz", df_hz, "Hz"))
         whole = number("Scenario.harmonics", harmonics)
         if not (whole.is_integer() and whole >= 0):
             raise ValueError(f"Scenario.harmonics must be a whole number >= 0, got {harmonics!r}")
@@ -226,20 +230,20 @@ class Scenario(TomlForm):
             raise limits.exceeded(
                 "Scenario: the rail channels, wheelsets**2 * (harmonics + 1)", channels,
                 "rail_channels", f"use fewer wheelsets ({n}) or harmonics ({self.harmonics})")
-        memory = 0.5 / self.df_hz if self.rail_memory is None else self.rail_memory
+        memory = 0.5 / self.nominal_df_hz if self.rail_memory is None else self.rail_memory
         history = channels * min(steps, memory / self.dt)
         if history > bound.rail_history:
             raise limits.exceeded(
                 "Scenario: the rail's history, rail channels * min(steps, rail memory / dt)",
                 history, "rail_history", "use fewer wheelsets or harmonics, a shorter run or"
                 " rail_memory, or a larger dt")
-        table = len(self.offsets) * (2 * self.harmonics + 1) * self.f_max_hz / self.df_hz
+        table = len(self.offsets) * (2 * self.harmonics + 1) * self.f_max_hz / self.nominal_df_hz
         if table > bound.rail_table_points:
             raise limits.exceeded(
                 "Scenario: the rail table's points, wheelset offsets * (2 * harmonics + 1) *"
                 " f_max_hz / df_hz", table, "rail_table_points",
                 f"use fewer harmonics ({self.harmonics}), a lower f_max_hz ({self.f_max_hz:g} Hz),"
-                f" a larger df_hz ({self.df_hz:g} Hz) or fewer distinct wheelset spacings")
+                f" a larger df_hz ({self.nominal_df_hz:g} Hz) or fewer distinct wheelset spacings")
         for k, axle in enumerate(self.wheelsets):
             for i, item in enumerate(axle.roughness):
                 samples = item.tabulated_samples(axle.wheelset.radius)
@@ -279,7 +283,7 @@ class Scenario(TomlForm):
 
     def _memory(self, rail_memory) -> float:
         memory = positive("Scenario.rail_memory", rail_memory, "s")
-        longest = 0.5 / self.df_hz
+        longest = math.inf if self.df_hz is None else 0.5 / self.df_hz  # a chosen step fits it
         if memory > longest * (1 + 1e-12):
             raise ValueError(
                 f"Scenario.rail_memory = {memory} s is longer than the {longest:.4g} s"
@@ -302,11 +306,12 @@ class Scenario(TomlForm):
             "contact": self.contact,
             "rotating": self.rotating,
             "f_max_hz": self.f_max_hz,
-            "df_hz": self.df_hz,
             "harmonics": self.harmonics,
             "track": self.track.to_dict(),
             "wheelsets": [axle.to_dict() for axle in self.wheelsets],
         }
+        if self.df_hz is not None:
+            out["df_hz"] = self.df_hz
         if self.rail_memory is not None:
             out["rail_memory"] = self.rail_memory
         return out
@@ -365,6 +370,15 @@ class Scenario(TomlForm):
     def positions(self) -> np.ndarray:
         """``a_k``, the wheelsets' positions at ``t = 0``, m."""
         return np.array([a.position for a in self.wheelsets])
+
+    @property
+    def nominal_df_hz(self) -> float:
+        """The frequency step the work bounds are estimated with, Hz: ``df_hz``, or 0.5 Hz.
+
+        With ``df_hz = None`` the rail's Green's function starts at 0.5 Hz and refines only on
+        lightly damped tracks (it then refuses a table beyond its own size limit).
+        """
+        return 0.5 if self.df_hz is None else self.df_hz
 
     @property
     def offsets(self) -> tuple[float, ...]:

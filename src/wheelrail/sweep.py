@@ -374,7 +374,7 @@ def _plan(path_or_spec) -> _Plan:
                 raise ValueError(f"{where}: {label} makes an invalid scenario: {err}") from err
             rail_table = rail_table_key(sc.track, speed=sc.speed, offsets=sc.offsets,
                                         f_max_hz=sc.f_max_hz, df_hz=sc.df_hz,
-                                        harmonics=sc.harmonics)
+                                        harmonics=sc.harmonics, duration=sc.rail_memory)
             groups.setdefault(rail_table, []).append(len(runs))
             runs.append(data)
             labels.append(label)

@@ -75,7 +75,8 @@ def simulate(sc: Scenario | System, *, progress=None, leaf_steps: int = 64,
         (s), ``position`` (m along the track), ``sleeper_position`` (m).  Attributes: the
         scenario as TOML, the package version, ``speed``, ``sleeper_spacing``, ``dt``,
         ``contact``, ``rotating``, ``solver = "time-stepping"`` and the rail truncation
-        diagnostics (``rail_memory``, ``rail_memory_cut``, ``rail_channels_kept``,
+        diagnostics (``rail_df_hz``, the frequency step used, and ``rail_df_choice``, how it was
+        set; ``rail_memory``, ``rail_memory_cut``, ``rail_channels_kept``,
         ``rail_channels_total``, ``rail_dropped_bound``, ``rail_cross_coupling``: the largest
         instantaneous rail weight between two wheelsets relative to the driving point's,
         ``rail_cross_coupling_solved``: 1, that coupling is part of each step's solve).
@@ -119,7 +120,8 @@ def simulate(sc: Scenario | System, *, progress=None, leaf_steps: int = 64,
         data={"contact_force": system.contact.static_load[:, None] + out.force,
               "rail_displacement": out.rail, "wheel_displacement": out.wheel,
               "in_contact": out.in_contact, "irregularity": system.drive.irregularity.copy()},
-        attrs={"rail_memory": weights.memory, "rail_memory_cut": int(weights.cut),
+        attrs={"rail_df_hz": system.rail.df_hz, "rail_df_choice": system.rail.resolution,
+               "rail_memory": weights.memory, "rail_memory_cut": int(weights.cut),
                "rail_channels_kept": kept.kept, "rail_channels_total": kept.total,
                "rail_dropped_bound": kept.dropped_bound,
                "rail_cross_coupling": kept.cross_coupling, "rail_cross_coupling_solved": 1},

@@ -114,13 +114,14 @@ class System:
         instance("sc", sc, Scenario, "wr.Scenario(...)")
         report = reporter(progress)
         time, position = time_grid(sc)
+        step = ("the frequency step chosen" if sc.df_hz is None else
+                f"{round(sc.f_max_hz / sc.df_hz)} frequency steps of {sc.df_hz:g} Hz")
         with stage(report, "rail Green's function",
-                   f"{round(sc.f_max_hz / sc.df_hz)} frequency steps of {sc.df_hz:g} Hz up to"
-                   f" {sc.f_max_hz:g} Hz, {2 * sc.harmonics + 1} harmonics,"
+                   f"{step} up to {sc.f_max_hz:g} Hz, {2 * sc.harmonics + 1} harmonics,"
                    f" {len(sc.offsets)} offset(s)"):
             gf = rail_greens_function(sc.track, speed=sc.speed, offsets=sc.offsets,
                                       f_max_hz=sc.f_max_hz, df_hz=sc.df_hz,
-                                      harmonics=sc.harmonics)
+                                      harmonics=sc.harmonics, duration=sc.rail_memory)
         wheelsets = wheelset_models(sc, report)
         recursions: dict[int, object] = {}
         for g in wheelsets:
