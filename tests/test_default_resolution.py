@@ -25,7 +25,8 @@ def test_the_default_step_is_chosen_and_is_the_half_hertz_run_where_that_works()
     assert wr.Scenario.from_toml(sc.to_toml()).to_dict() == sc.to_dict()
     chosen = wr.simulate(sc)
     given = wr.simulate(_scenario(wr.Track.paper(), df_hz=0.5))
-    assert chosen.attrs["rail_df_hz"] == 0.5 and "chosen" in chosen.attrs["rail_df_choice"]
+    assert chosen.attrs["rail_df_hz"] == 0.5
+    assert "decays within 1 s" in chosen.attrs["rail_df_choice"]
     assert given.attrs["rail_df_choice"] == "requested"
     assert np.array_equal(chosen.contact_force.values, given.contact_force.values)
 
