@@ -13,8 +13,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..paper import SPEED, SPEEDS_KMH, frequency_grid, kmh_to_ms
+from ..paper import SPEED, SPEEDS_KMH, frequency_grid
 from ..post.figures import pyplot
+from ..units import kmh_to_ms, ms_to_kmh
 from ..wheelset import (
     FlexibleWheelset,
     Wheelset,
@@ -71,7 +72,7 @@ def receptance_figure(ws: Wheelset, path: Path, speed: float = SPEED) -> None:
     a.semilogy(grid, 1 / (ws.half_mass * (2 * np.pi * grid) ** 2), ":", color="0.5", lw=0.8,
                label="rigid body $1/(m_w\\omega^2)$")
     a.set_ylabel("|receptance| (m/N)")
-    a.set_title(f"Fig. 5: receptance at the wheel-rail contact point, {speed * 3.6:.0f} km/h")
+    a.set_title(f"Fig. 5: receptance at the wheel-rail contact point, {ms_to_kmh(speed):.0f} km/h")
     a.legend(fontsize=8)
     a.set_ylim(1e-12, 1e-5)
     b.plot(grid, np.degrees(np.angle(qw)), "k-", lw=0.8)
@@ -94,7 +95,7 @@ def wheel_curves_figure(ws: Wheelset, path: Path, speed: float = SPEED) -> None:
     ax.loglog(f, np.abs(wheelset_receptance(ws, f, speed=0.0)), "b-", lw=0.8,
               label="wheel, not rotating")
     ax.loglog(f, np.abs(wheelset_receptance(ws, f, speed=speed)), "r--", lw=0.8,
-              label=f"wheel, rotating at {speed * 3.6:.0f} km/h")
+              label=f"wheel, rotating at {ms_to_kmh(speed):.0f} km/h")
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("|$Q^W$| (m/N)")
     ax.set_title("Wheel receptance at the contact point (the wheel curves of Fig. 4)")
