@@ -48,7 +48,11 @@ def test_constant_table_is_the_plain_loss_factor_pad(on, springs):
                                     harmonics=6)
             b = wr.track_receptance(table, F, speed=speed, load_position=p, offset=x,
                                     harmonics=6)
-            np.testing.assert_allclose(b, a, rtol=1e-13)
+            # The two pads differ by the table's round-off only (its interpolation of constant
+            # rows returns k to an ulp or so); the moving receptance's adaptive quadrature carries
+            # that to 1.4e-13 on some compilations (issue 22), far below any real difference
+            # (the quadrature itself is accurate to about 1e-4).
+            np.testing.assert_allclose(b, a, rtol=1e-11)
 
 
 K_VISCOUS, C_VISCOUS = 3e8, 3e4
