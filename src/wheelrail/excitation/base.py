@@ -17,6 +17,11 @@ _REGISTRY: dict[str, type[Excitation]] = {}
 EXCITATION_TYPES: Mapping[str, type[Excitation]] = MappingProxyType(_REGISTRY)
 
 
+# where the band limit of irregularities starts rolling off, a fraction of the cut-off wavenumber
+# (the rail's Green's function rolls off over the top 5 % of f_max_hz likewise)
+_WINDOW_START = 0.95
+
+
 class Excitation(abc.ABC):
     """An irregularity of the rail head or of the wheel tread (see the module docstring)."""
 
@@ -30,6 +35,18 @@ class Excitation(abc.ABC):
     @abc.abstractmethod
     def height(self, x, radius: float | None = None) -> np.ndarray:
         """Return the irregularity ``z`` (m) at ``x`` (m), same shape as ``x``."""
+
+    def band_limited_height(self, x, radius: float | None, shortest_wavelength: float
+                            ) -> np.ndarray:
+        """Return ``z`` (m) at ``x`` (m) without its content at wavelengths below the shortest.
+
+        A run resolves wavelengths down to ``speed / f_max_hz`` only: shorter ones would alias
+        in the sampled contact equation.  A single-wavelength irregularity beyond that is
+        refused by the scenario, and a closed-form one (an indentation, a flat) is an event the
+        run resolves as it is, so the default is :meth:`height` itself; measured and random
+        profiles override it.
+        """
+        return self.height(x, radius)
 
     def tabulated_samples(self, radius: float | None = None) -> float:
         """Return how many samples evaluating it tabulates on a wheel of ``radius`` (m).
@@ -113,7 +130,8 @@ class Indentation(Excitation):
 
 
 def irregularity(
-    roughness: Iterable[Excitation], position, *, start: float, radius: float
+    roughness: Iterable[Excitation], position, *, start: float, radius: float,
+    shortest_wavelength: float = 0.0,
 ) -> np.ndarray:
     """Return the combined irregularity ``z_k`` (m) seen by one wheel at its contact positions.
 
@@ -128,12 +146,31 @@ def irregularity(
         distance ``position - start``.
     radius : float
         The wheel's rolling radius, m.
+    shortest_wavelength : float
+        If > 0, m: each irregularity without its content at shorter wavelengths
+        (:meth:`Excitation.band_limited_height`).
     """
     x = finite_array("position", position, "m")
     z = np.zeros_like(x)
     for item in roughness:
-        z = z + (item.height(x, radius) if item.on == "rail" else item.height(x - start, radius))
+        at = x if item.on == "rail" else x - start
+        z = z + (item.band_limited_height(at, radius, shortest_wavelength)
+                 if shortest_wavelength > 0.0 else item.height(at, radius))
     return z
+
+
+def wavenumber_window(wavenumber, shortest_wavelength: float) -> np.ndarray:
+    """Return the band limit of irregularities: 1 up to 0.95 of ``1/shortest_wavelength``.
+
+    ``wavenumber`` in cycles per metre; ``cos^2`` from 0.95 to 1 times ``1/shortest_wavelength``
+    and 0 beyond: the roll-off of the rail's Green's function at ``f_max_hz``, in wavenumber.
+    """
+    ratio = np.asarray(wavenumber, dtype=float) * shortest_wavelength
+    w = np.ones_like(ratio)
+    band = ratio > _WINDOW_START
+    w[band] = np.cos(0.5 * np.pi * (ratio[band] - _WINDOW_START) / (1.0 - _WINDOW_START)) ** 2
+    w[ratio >= 1.0] = 0.0
+    return w
 
 
 def check_side(owner: str, on: str) -> str:

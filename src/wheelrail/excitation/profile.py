@@ -13,7 +13,7 @@ import numpy as np
 from .. import limits
 from .._validate import finite_array, non_negative
 from ..data_files import read_text
-from .base import Excitation, check_side, wheel_radius
+from .base import Excitation, check_side, wavenumber_window, wheel_radius
 
 _COLUMNS = ("position_m", "height_m")
 _MIN_POINTS = 2
@@ -178,6 +178,41 @@ class ProfileRoughness(Excitation):
             )
         grid, values = self._wheel_samples(circumference)
         return np.interp(x, grid, values, period=circumference)
+
+    def band_limited_height(self, x, radius: float | None, shortest_wavelength: float
+                            ) -> np.ndarray:
+        """Return the (filtered) profile at ``x`` (m) without wavelengths below the shortest.
+
+        The profile is sampled on a uniform grid (its finest sample spacing, at most an eighth
+        of ``shortest_wavelength``), weighted in wavenumber by
+        :func:`~wheelrail.excitation.base.wavenumber_window` and interpolated back; a rail profile
+        is zero padded (it is smooth outside its samples), a wheel profile is periodic.
+        """
+        from scipy.fft import irfft, next_fast_len, rfft, rfftfreq
+
+        x = finite_array("x", x, "m")
+        shortest = float(shortest_wavelength)
+        if self.on == "rail":
+            grid, values = self._rail_samples
+            spacing = min(float(np.min(np.diff(grid))), shortest / 8.0)
+            margin = 4.0 * shortest  # room for the filter's spread beyond the samples
+            count = math.ceil((grid[-1] - grid[0] + 2.0 * margin) / spacing) + 1
+            uniform = grid[0] - margin + spacing * np.arange(count)
+            n_fft = next_fast_len(2 * count, real=True)  # zero padded: no wrap-around
+            sampled = np.interp(uniform, grid, values, left=0.0, right=0.0)
+            window = wavenumber_window(rfftfreq(n_fft, spacing), shortest)
+            filtered = irfft(rfft(sampled, n_fft) * window, n_fft)[:count]
+            return np.interp(x, uniform, filtered, left=0.0, right=0.0)
+        circumference = 2.0 * np.pi * wheel_radius("ProfileRoughness", radius)
+        self.height(np.zeros(1), radius)  # refuses a profile longer than one revolution
+        grid, values = self._wheel_samples(circumference)
+        finest = float(np.min(np.diff(grid))) if grid.size > 1 else circumference
+        count = math.ceil(circumference / min(finest, shortest / 8.0))
+        uniform = circumference * np.arange(count) / count
+        sampled = np.interp(uniform, grid, values, period=circumference)
+        window = wavenumber_window(rfftfreq(count, circumference / count), shortest)
+        filtered = irfft(rfft(sampled) * window, count)
+        return np.interp(x, uniform, filtered, period=circumference)
 
     @cached_property
     def _rail_samples(self) -> tuple[np.ndarray, np.ndarray]:

@@ -10,7 +10,7 @@ import numpy as np
 
 from .. import limits
 from .._validate import finite_array, positive
-from .base import Excitation, check_side, wheel_radius
+from .base import Excitation, check_side, wavenumber_window, wheel_radius
 
 # ISO 3095:2013, Figure 2: the upper limit of the rail roughness of a reference track, in
 # one-third-octave bands of wavelength (nominal band wavelengths, m) and dB re 1 um. The same
@@ -166,6 +166,22 @@ class RandomRoughness(Excitation):
         )
         return profile(x)
 
+    def band_limited_height(self, x, radius: float | None, shortest_wavelength: float
+                            ) -> np.ndarray:
+        """Return the profile at ``x`` (m) without its lines shorter than ``shortest_wavelength``.
+
+        The lines are weighted by :func:`~wheelrail.excitation.base.wavenumber_window`; a profile
+        whose lines all lie below 0.95 of the cut-off is :meth:`height` exactly.
+        """
+        x = finite_array("x", x, "m")
+        if self.on == "rail":
+            period = self.period
+        else:
+            period = 2.0 * math.pi * wheel_radius("RandomRoughness", radius)
+        profile = _periodic_profile(self.levels_db, self.wavelengths_m, self.seed, period,
+                                    self.lines_per_band, float(shortest_wavelength))
+        return profile(x)
+
 
 def band_numbers(wavelengths_m) -> np.ndarray:
     """Return the base-ten band number ``n`` (centre ``10^(n/10)`` m) of each band wavelength.
@@ -189,13 +205,24 @@ def band_numbers(wavelengths_m) -> np.ndarray:
 
 
 @lru_cache(maxsize=8)
-def _periodic_profile(levels_db, wavelengths_m, seed, period, lines_per_band):
-    """Return the profile over one period, a periodic piecewise-cubic function of ``x`` (m)."""
+def _periodic_profile(levels_db, wavelengths_m, seed, period, lines_per_band, shortest=0.0):
+    """Return the profile over one period, a periodic piecewise-cubic function of ``x`` (m).
+
+    ``shortest`` > 0 (m): the lines weighted by the irregularities' band limit at that
+    wavelength, those beyond it dropped.
+    """
     # imported on first use: scipy.interpolate pulls in scipy.optimize, too slow for every import
     from scipy.fft import irfft, next_fast_len
     from scipy.interpolate import CubicHermiteSpline
 
     orders, amplitude, phase = _lines(levels_db, wavelengths_m, seed, period, lines_per_band)
+    if shortest > 0.0:
+        weight = wavenumber_window(orders / period, shortest)
+        if np.any(weight < 1.0):
+            keep = weight > 0.0
+            if not np.any(keep):  # every line beyond the band: a smooth surface
+                return lambda x: np.zeros_like(np.asarray(x, dtype=float))
+            orders, amplitude, phase = orders[keep], (amplitude * weight)[keep], phase[keep]
     points = next_fast_len(_POINTS_PER_WAVELENGTH * int(orders.max()), real=True)
     spectrum = np.zeros(points // 2 + 1, dtype=complex)
     spectrum[orders] = 0.5 * points * amplitude * np.exp(1j * phase)

@@ -37,7 +37,7 @@ from ..results import results_dataset
 from ..scenario import Scenario
 from .convolution import RailChannels, run_steps
 from .progress import reporter, stage
-from .system import System, offset_key
+from .system import System, offset_key, shortest_wavelength
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -76,7 +76,9 @@ def simulate(sc: Scenario | System, *, progress=None, leaf_steps: int = 64,
         scenario as TOML, the package version, ``speed``, ``sleeper_spacing``, ``dt``,
         ``contact``, ``rotating``, ``solver = "time-stepping"`` and the rail truncation
         diagnostics (``rail_df_hz``, the frequency step used, and ``rail_df_choice``, how it was
-        set; ``rail_memory``, ``rail_memory_cut``, ``rail_channels_kept``,
+        set; ``irregularity_shortest_wavelength`` (m), ``speed / f_max_hz``: measured and random
+        profiles are sampled without shorter wavelengths, which the run cannot resolve;
+        ``rail_memory``, ``rail_memory_cut``, ``rail_channels_kept``,
         ``rail_channels_total``, ``rail_dropped_bound``, ``rail_cross_coupling``: the largest
         instantaneous rail weight between two wheelsets relative to the driving point's,
         ``rail_cross_coupling_solved``: 1, that coupling is part of each step's solve).
@@ -121,6 +123,7 @@ def simulate(sc: Scenario | System, *, progress=None, leaf_steps: int = 64,
               "rail_displacement": out.rail, "wheel_displacement": out.wheel,
               "in_contact": out.in_contact, "irregularity": system.drive.irregularity.copy()},
         attrs={"rail_df_hz": system.rail.df_hz, "rail_df_choice": system.rail.resolution,
+               "irregularity_shortest_wavelength": shortest_wavelength(sc),
                "rail_memory": weights.memory, "rail_memory_cut": int(weights.cut),
                "rail_channels_kept": kept.kept, "rail_channels_total": kept.total,
                "rail_dropped_bound": kept.dropped_bound,

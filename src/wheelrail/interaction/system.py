@@ -28,7 +28,8 @@ from .convolution import Drive, WheelRecursions
 from .kernels import memory_fade, rail_weights, stack_recursions, wheel_recursion
 from .progress import Reporter, reporter, stage
 
-__all__ = ["RailWeights", "System", "offset_key", "time_grid", "wheelset_models"]
+__all__ = ["RailWeights", "System", "offset_key", "shortest_wavelength", "time_grid",
+           "wheelset_models"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -239,12 +240,23 @@ def _moving_point_terms(sc: Scenario, gf: RailGreensFunction, p0, pos, weight0):
     return static, rate, inst
 
 
+def shortest_wavelength(sc: Scenario) -> float:
+    """Return the shortest irregularity wavelength a run resolves, m: ``speed / f_max_hz``.
+
+    The rail's Green's function ends at ``f_max_hz``; measured and random profiles are sampled
+    without their shorter wavelengths (which would alias), and the results record this length.
+    """
+    return sc.speed / sc.f_max_hz
+
+
 def _irregularities(sc: Scenario, pos: np.ndarray) -> np.ndarray:
     """Each axle's combined irregularity (m) at the contact positions ``pos`` (M, n)."""
     rough = np.empty_like(pos)
+    shortest = shortest_wavelength(sc)
     for k, ax in enumerate(sc.wheelsets):
         z = np.asarray(irregularity(ax.roughness, pos[k], start=ax.position,
-                                    radius=ax.wheelset.radius), dtype=float)
+                                    radius=ax.wheelset.radius, shortest_wavelength=shortest),
+                       dtype=float)
         if not np.all(np.isfinite(z)):
             raise ValueError(
                 f"Axle.roughness of wheelset {k} gives non-finite heights along the run; check its"
