@@ -65,6 +65,10 @@ __all__ = [
 # alpha/(2 w) + beta w/2 is above 0.6 everywhere in between and above beyond.
 _ABSORBER_ALPHA = 2.0 * (2.0 * math.pi * 200.0)  # 1/s
 _ABSORBER_BETA = 2.0 / (2.0 * math.pi * 2000.0)  # s
+# Gauss-Seidel sweeps of several wheels' contact forces end when no force changes by more than
+# this fraction of the largest load
+_SWEEP_TOLERANCE = 1e-13
+_MOST_SWEEPS = 50
 # a load point this close to a node (relative to the element length) sits on the node: the
 # condensation below needs two sub-elements of non-vanishing length
 _NODE_SNAP = 1e-9
@@ -364,22 +368,25 @@ def _hertz_force(delta0, compliance, hertz):
 
 @numba.njit(cache=True)
 def _march(Lb, Ub, Mb, Cb, dofs, N, flex, z, u0, wheel, dt, mass, load, hertz, rolling):
-    """Newmark (average acceleration) steps ``1..len(z)-1`` from rest in the static state ``u0``.
+    """Newmark (average acceleration) steps ``1..nsteps-1`` from rest in the static state ``u0``.
 
-    ``rolling``: the wheel (``mass``, displacement ``wheel``) rides on the Hertz spring; otherwise
-    the force is ``load`` at the moving point (no wheel).  Returns force, rail and wheel
-    displacement under the load for every step (step 0 left to the caller).
+    ``dofs``, ``N``, ``flex`` and ``z`` are ``(M, nsteps, ...)``: each load's element DOFs,
+    shape functions, clamped flexibility and irregularity at every step.  ``rolling``: rigid
+    wheels (``mass``, initial displacements ``wheel``) ride on Hertz springs, their contact forces
+    solved together each step (a Gauss-Seidel sweep of the scalar Hertz solve, with the rail's
+    instantaneous flexibilities ``G_kl`` between the contact points); otherwise the forces are
+    the constant ``load`` at the moving points (no wheels).  Returns force, rail and wheel
+    displacement under each load, ``(M, nsteps)``, for every step (step 0 left to the caller).
     """
-    nsteps = z.size
+    n_w, nsteps = z.shape
     n = u0.size
     B = _BAND
     c0 = 4.0 / (dt * dt)
     c1 = 2.0 / dt
-    hw = dt * dt / (4.0 * mass) if rolling else 0.0
-    force = np.full(nsteps, np.nan)
-    rail = np.full(nsteps, np.nan)
-    whl = np.full(nsteps, np.nan)
-    # work vectors padded with B zeros on each side (DOF i at index i + B)
+    hw = dt * dt / (4.0 * mass) if rolling else np.zeros(n_w)
+    force = np.full((n_w, nsteps), np.nan)
+    rail = np.full((n_w, nsteps), np.nan)
+    whl = np.full((n_w, nsteps), np.nan)
     u = np.zeros(n + 2 * B)
     u[B : n + B] = u0
     v = np.zeros(n + 2 * B)
@@ -387,47 +394,74 @@ def _march(Lb, Ub, Mb, Cb, dofs, N, flex, z, u0, wheel, dt, mass, load, hertz, r
     pm = np.zeros(n + 2 * B)
     pc = np.zeros(n + 2 * B)
     r = np.zeros(n + 2 * B)
-    unit = np.zeros(n + 2 * B)
-    ww, vw, aw = wheel, 0.0, 0.0
-    lo, hi = 0, n  # where the unit response is not 0
+    unit = np.zeros((n_w, n + 2 * B))
+    lo = np.zeros(n_w, dtype=np.int64)
+    hi = np.full(n_w, n, dtype=np.int64)
+    ww = wheel.copy()
+    vw = np.zeros(n_w)
+    aw = np.zeros(n_w)
+    G = np.zeros((n_w, n_w))
+    w_free = np.zeros(n_w)
+    w_pred = np.zeros(n_w)
+    F = load.copy()
     for step in range(1, nsteps):
         for i in range(B, n + B):
             pm[i] = c0 * u[i] + 2.0 * c1 * v[i] + a[i]
             pc[i] = c1 * u[i] + v[i]
-        unit[lo + B : hi + B] = 0.0
         for i in range(n):
             acc = 0.0
             for d in range(2 * B + 1):
                 acc += Mb[i, d] * pm[i + d] + Cb[i, d] * pc[i + d]
             r[i + B] = acc
-        for k in range(4):
-            unit[dofs[step, k] + B] += N[step, k]
         _band_solve(Lb, Ub, r, 0, n, 0.0)
-        lo, hi = _band_solve(Lb, Ub, unit, dofs[step, 0], dofs[step, 3] + 1, 1e-30)
-        w_free = 0.0
-        g = flex[step]
-        for k in range(4):
-            w_free += N[step, k] * r[dofs[step, k] + B]
-            g += N[step, k] * unit[dofs[step, k] + B]
-        if rolling:
-            w_pred = ww + dt * vw + 0.25 * dt * dt * aw + hw * load
-            F = _hertz_force(w_pred - w_free + z[step], g + hw, hertz)
-            a_new = (load - F) / mass
-            vw += 0.5 * dt * (aw + a_new)
-            ww = w_pred - hw * F
-            aw = a_new
-        else:
-            F = load
-        for i in range(lo + B, hi + B):
-            r[i] += F * unit[i]
+        for m in range(n_w):
+            unit[m, lo[m] + B : hi[m] + B] = 0.0
+            for k in range(4):
+                unit[m, dofs[m, step, k] + B] += N[m, step, k]
+            lo[m], hi[m] = _band_solve(Lb, Ub, unit[m], dofs[m, step, 0], dofs[m, step, 3] + 1,
+                                       1e-30)
+        for k in range(n_w):
+            w_free[k] = 0.0
+            for d in range(4):
+                w_free[k] += N[k, step, d] * r[dofs[k, step, d] + B]
+            for m in range(n_w):
+                g = flex[k, step] if m == k else 0.0
+                for d in range(4):
+                    g += N[k, step, d] * unit[m, dofs[k, step, d] + B]
+                G[k, m] = g
+            w_pred[k] = ww[k] + dt * vw[k] + 0.25 * dt * dt * aw[k] + hw[k] * load[k]
+        for _ in range(_MOST_SWEEPS if rolling else 0):
+            change = 0.0
+            for k in range(n_w):
+                others = 0.0
+                for m in range(n_w):
+                    if m != k:
+                        others += G[k, m] * F[m]
+                f_new = _hertz_force(w_pred[k] - w_free[k] - others + z[k, step],
+                                     G[k, k] + hw[k], hertz[k])
+                change = max(change, abs(f_new - F[k]))
+                F[k] = f_new
+            if change <= _SWEEP_TOLERANCE * load.max():
+                break
+        for m in range(n_w):
+            for i in range(lo[m] + B, hi[m] + B):
+                r[i] += F[m] * unit[m, i]
         for i in range(B, n + B):
             a_new = c0 * (r[i] - u[i]) - 2.0 * c1 * v[i] - a[i]
             v[i] += 0.5 * dt * (a[i] + a_new)
             a[i] = a_new
             u[i] = r[i]
-        force[step] = F
-        rail[step] = w_free + g * F
-        whl[step] = ww
+        for k in range(n_w):
+            if rolling:
+                a_new = (load[k] - F[k]) / mass[k]
+                vw[k] += 0.5 * dt * (aw[k] + a_new)
+                ww[k] = w_pred[k] - hw[k] * F[k]
+                aw[k] = a_new
+            force[k, step] = F[k]
+            rail[k, step] = w_free[k]
+            for m in range(n_w):
+                rail[k, step] += G[k, m] * F[m]
+            whl[k, step] = ww[k]
     return force, rail, whl
 
 
@@ -438,12 +472,15 @@ def _positions(speed, distance, dt):
 
 
 def _march_on(fe, x, z, u0, wheel, *, dt, mass, load, hertz, rolling):
+    """Step one load (a wheel or a constant force) at positions ``x`` over ``fe``."""
     dofs, N, flex = fe.load_points(x)
     Lb, Ub = _newmark_factors(fe, dt)
-    return _march(
-        Lb, Ub, _band(fe.M), _band(fe.C), dofs, N, flex, z, u0, wheel,
-        dt, mass, load, hertz, rolling,
+    one = np.ones(1)
+    force, rail, whl = _march(
+        Lb, Ub, _band(fe.M), _band(fe.C), dofs[None], N[None], flex[None], z[None], u0,
+        wheel * one, dt, mass * one, load * one, hertz * one, rolling,
     )  # fmt: skip
+    return force[0], rail[0], whl[0]
 
 
 @dataclass(frozen=True)

@@ -24,28 +24,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numba
 import numpy as np
 
 from wheelrail._validate import positive
 
-from .moving_wheel import (
-    _BAND,
-    RollingTrack,
-    _band,
-    _band_solve,
-    _hertz_force,
-    _newmark_factors,
-    _positions,
-    hertz_constant,
-)
+from .moving_wheel import RollingTrack, _band, _march, _newmark_factors, _positions, hertz_constant
 
 __all__ = ["TrainRun", "simulate_rigid_wheels"]
-
-# Gauss-Seidel sweeps end when no force changes by more than this fraction of the largest load.
-_SWEEP_TOLERANCE = 1e-13
-_MOST_SWEEPS = 50
-
 
 @dataclass(frozen=True)
 class TrainRun:
@@ -62,100 +47,6 @@ class TrainRun:
     rail_displacement: np.ndarray
     wheel_displacement: np.ndarray
     compression: np.ndarray
-
-
-@numba.njit(cache=True)
-def _march_wheels(Lb, Ub, Mb, Cb, dofs, N, flex, z, u0, wheel, dt, mass, load, hertz):
-    """Newmark steps ``1..nsteps-1`` of the track with ``M`` rigid wheels on Hertz springs.
-
-    ``dofs``, ``N``, ``flex`` and ``z`` are ``(M, nsteps, ...)``: each wheel's element DOFs,
-    shape functions, clamped flexibility and irregularity at every step; ``wheel`` the wheels'
-    initial displacements.  Returns force, rail and wheel displacement ``(M, nsteps)``.
-    """
-    n_w, nsteps = z.shape
-    n = u0.size
-    B = _BAND
-    c0 = 4.0 / (dt * dt)
-    c1 = 2.0 / dt
-    hw = dt * dt / (4.0 * mass)
-    force = np.full((n_w, nsteps), np.nan)
-    rail = np.full((n_w, nsteps), np.nan)
-    whl = np.full((n_w, nsteps), np.nan)
-    u = np.zeros(n + 2 * B)
-    u[B : n + B] = u0
-    v = np.zeros(n + 2 * B)
-    a = np.zeros(n + 2 * B)
-    pm = np.zeros(n + 2 * B)
-    pc = np.zeros(n + 2 * B)
-    r = np.zeros(n + 2 * B)
-    unit = np.zeros((n_w, n + 2 * B))
-    lo = np.zeros(n_w, dtype=np.int64)
-    hi = np.full(n_w, n, dtype=np.int64)
-    ww = wheel.copy()
-    vw = np.zeros(n_w)
-    aw = np.zeros(n_w)
-    G = np.zeros((n_w, n_w))
-    w_free = np.zeros(n_w)
-    w_pred = np.zeros(n_w)
-    F = load.copy()
-    for step in range(1, nsteps):
-        for i in range(B, n + B):
-            pm[i] = c0 * u[i] + 2.0 * c1 * v[i] + a[i]
-            pc[i] = c1 * u[i] + v[i]
-        for i in range(n):
-            acc = 0.0
-            for d in range(2 * B + 1):
-                acc += Mb[i, d] * pm[i + d] + Cb[i, d] * pc[i + d]
-            r[i + B] = acc
-        _band_solve(Lb, Ub, r, 0, n, 0.0)
-        for m in range(n_w):
-            unit[m, lo[m] + B : hi[m] + B] = 0.0
-            for k in range(4):
-                unit[m, dofs[m, step, k] + B] += N[m, step, k]
-            lo[m], hi[m] = _band_solve(Lb, Ub, unit[m], dofs[m, step, 0], dofs[m, step, 3] + 1,
-                                       1e-30)
-        for k in range(n_w):
-            w_free[k] = 0.0
-            for d in range(4):
-                w_free[k] += N[k, step, d] * r[dofs[k, step, d] + B]
-            for m in range(n_w):
-                g = flex[k, step] if m == k else 0.0
-                for d in range(4):
-                    g += N[k, step, d] * unit[m, dofs[k, step, d] + B]
-                G[k, m] = g
-            w_pred[k] = ww[k] + dt * vw[k] + 0.25 * dt * dt * aw[k] + hw[k] * load[k]
-        for _ in range(_MOST_SWEEPS):
-            change = 0.0
-            for k in range(n_w):
-                others = 0.0
-                for m in range(n_w):
-                    if m != k:
-                        others += G[k, m] * F[m]
-                f_new = _hertz_force(w_pred[k] - w_free[k] - others + z[k, step],
-                                     G[k, k] + hw[k], hertz[k])
-                change = max(change, abs(f_new - F[k]))
-                F[k] = f_new
-            if change <= _SWEEP_TOLERANCE * load.max():
-                break
-        for m in range(n_w):
-            for i in range(lo[m] + B, hi[m] + B):
-                r[i] += F[m] * unit[m, i]
-        for i in range(B, n + B):
-            a_new = c0 * (r[i] - u[i]) - 2.0 * c1 * v[i] - a[i]
-            v[i] += 0.5 * dt * (a[i] + a_new)
-            a[i] = a_new
-            u[i] = r[i]
-        for k in range(n_w):
-            a_new = (load[k] - F[k]) / mass[k]
-            vw[k] += 0.5 * dt * (aw[k] + a_new)
-            ww[k] = w_pred[k] - hw[k] * F[k]
-            aw[k] = a_new
-            force[k, step] = F[k]
-            rail[k, step] = w_free[k]
-            for m in range(n_w):
-                rail[k, step] += G[k, m] * F[m]
-            whl[k, step] = ww[k]
-    return force, rail, whl
 
 
 def simulate_rigid_wheels(
@@ -230,7 +121,7 @@ def simulate_rigid_wheels(
     w_rail0 = np.array([N[k, 0] @ u0[dofs[k, 0]] + flex[k, 0] * load[k] for k in range(n_w)])
     w_wheel0 = w_rail0 - z[:, 0] + hertz * load ** (2.0 / 3.0)
     Lb, Ub = _newmark_factors(fe, dt)
-    force, rail, whl = _march_wheels(Lb, Ub, _band(fe.M), _band(fe.C), dofs, N, flex, z, u0,
-                                     w_wheel0, dt, mass, load, hertz)
+    force, rail, whl = _march(Lb, Ub, _band(fe.M), _band(fe.C), dofs, N, flex, z, u0, w_wheel0,
+                              dt, mass, load, hertz, True)
     force[:, 0], rail[:, 0], whl[:, 0] = load, w_rail0, w_wheel0
     return TrainRun(t, x, force, rail, whl, whl - rail + z)
