@@ -146,6 +146,7 @@ def results_dataset(sc: Scenario, *, solver: str, time: np.ndarray, position: np
         attrs={**common, **(attrs or {})},
     )
 
+
 @contextlib.contextmanager
 def staged(paths) -> Iterator[list[Path]]:
     """Temporary paths beside ``paths`` that replace them together once the block completes.

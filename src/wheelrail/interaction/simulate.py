@@ -19,10 +19,13 @@ Everything that does not depend on the forces is built beforehand by
 :meth:`System.build <wheelrail.interaction.System.build>`; here the rail's transfer channels are
 chosen for the run's tolerance and the steps are solved.  The instantaneous rail coupling between
 different wheelsets (``v_kj``, ``k != j``, in A.12), which the paper leaves out, is kept: the
-wheelsets' contact equations of a step are solved jointly, so wheelsets at any spacing are
-exact (at a few centimetres the coupling is half the driving point's weight, and leaving it
-out gives forces tens of kN wrong).  Its size is recorded in the result's attributes
-(``rail_cross_coupling``), and ``rail_cross_coupling_solved = 1`` says it was solved.
+wheelsets' contact equations of a step are solved jointly.  At 2.5 m it moves the forces by
+about 1 N; at 1 cm it is half the driving point's weight, and against a several-wheel FE model
+(200 km/h) the joint solve gives the force range to 7-15 % of its dynamic part where leaving the
+term out fell 30-40 % short.  Centimetre spacings with ``f_max_hz`` above 4 kHz are not verified
+(the band-limited lag-0 weights there gave 50-110 kN against the FE's 71-88 kN).  Its size is
+recorded in the result's attributes (``rail_cross_coupling``), and
+``rail_cross_coupling_solved = 1`` says it was solved.
 """
 
 from __future__ import annotations
@@ -133,7 +136,7 @@ def simulate(sc: Scenario | System, *, progress=None, leaf_steps: int = 64,
 
 @dataclass(frozen=True)
 class _Kept:
-    """How many rail channels a run keeps, what the dropped ones can add, and the coupling left out.
+    """How many rail channels a run keeps, what the dropped ones can add, and the cross coupling.
 
     ``dropped_bound``: the bound on the dropped channels' effect relative to the driving point's;
     ``cross_coupling``: the largest instantaneous weight between two wheelsets relative to the
