@@ -31,7 +31,7 @@ MASS, RADIUS, LOAD = 1105.2, 0.43, 80e3
 SETTLED = 40  # bays before the fit window
 
 
-def sleeper_harmonics(ripple, position, spacing, first_bay, n_harmonics=30):
+def sleeper_harmonics(ripple, position, spacing, first_bay, n_harmonics=48):
     """Least-squares amplitudes (N) of the sleeper-passing harmonics of ``ripple``, and the fit."""
     keep = position > first_bay * spacing
     phase = 2 * np.pi * position[keep] / spacing
